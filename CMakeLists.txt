@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.25)
+project(tentacle VERSION 0.1.0 LANGUAGES CXX)
+
+# ---- options -------------------------------------------------------------------------------
+option(TENTACLE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TENTACLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TENTACLE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(TENTACLE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/warnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+if(TENTACLE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- tentacle::core: kinematics, plants, sensing, control, simulation (Eigen only) ----------
+file(GLOB TENTACLE_CORE_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/kinematics/*.cpp src/plant/*.cpp src/plant/*/*.cpp src/sensing/*.cpp
+  src/control/*.cpp src/sim/*.cpp)
+add_library(tentacle_core ${TENTACLE_CORE_SOURCES})
+add_library(tentacle::core ALIAS tentacle_core)
+set_target_properties(tentacle_core PROPERTIES EXPORT_NAME core OUTPUT_NAME tentacle_core)
+target_include_directories(tentacle_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(tentacle_core PUBLIC Eigen3::Eigen)
+target_compile_features(tentacle_core PUBLIC cxx_std_20)
+tentacle_set_warnings(tentacle_core)
+
+# ---- tentacle::io: scenario files, outputs (yaml-cpp, fmt, nlohmann-json) --------------------
+file(GLOB TENTACLE_IO_SOURCES CONFIGURE_DEPENDS src/scenario/*.cpp src/io/*.cpp)
+add_library(tentacle_io ${TENTACLE_IO_SOURCES})
+add_library(tentacle::io ALIAS tentacle_io)
+set_target_properties(tentacle_io PROPERTIES EXPORT_NAME io OUTPUT_NAME tentacle_io)
+target_link_libraries(tentacle_io PUBLIC tentacle_core PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(tentacle_io PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}")
+tentacle_set_warnings(tentacle_io)
+
+# ---- the CLI ---------------------------------------------------------------------------------
+file(GLOB TENTACLE_CLI_SOURCES CONFIGURE_DEPENDS apps/tentacle/*.cpp)
+add_executable(tentacle ${TENTACLE_CLI_SOURCES})
+target_link_libraries(tentacle PRIVATE tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}"
+  TENTACLE_PLOT_SCRIPT_BUILD="${CMAKE_CURRENT_SOURCE_DIR}/python/tentacle_plot.py"
+  TENTACLE_PLOT_SCRIPT_INSTALL="${CMAKE_INSTALL_FULL_DATADIR}/tentacle/tentacle_plot.py")
+tentacle_set_warnings(tentacle)
+
+# ---- tests and benchmarks --------------------------------------------------------------------
+if(TENTACLE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TENTACLE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- install rules and package config ----------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS tentacle_core tentacle_io EXPORT tentacleTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS tentacle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES python/tentacle_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle/scenarios)
+install(EXPORT tentacleTargets NAMESPACE tentacle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
+configure_package_config_file(cmake/tentacleConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tentacleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tentacleConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tentacleConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tentacleConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)

@@ -1,0 +1,7 @@
+# tentacle_set_warnings(target): the project's warning set, optionally as errors.
+function(tentacle_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+  if(TENTACLE_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()

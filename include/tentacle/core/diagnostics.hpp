@@ -1,0 +1,50 @@
+#pragma once
+/// \file diagnostics.hpp
+/// Input problems, collected all at once (first error tier of the project).
+///
+/// Every problem names the field (a dotted path as in the scenario file, `plant.theta.EI`), the value
+/// found (as text) and the rule it breaks, and prints as `plant.theta.EI = -0.1: must be > 0`.
+/// Validation never throws; code that needs a valid input throws `InputError` carrying the list.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tentacle {
+
+struct Diagnostic {
+  std::string field;  ///< dotted path, e.g. "phases[1].duration"
+  std::string value;  ///< the offending value as text ("" when the field is missing)
+  std::string rule;   ///< what it must satisfy, e.g. "must be > 0"
+  /// "field = value: rule" (or "field: rule" when value is empty).
+  [[nodiscard]] std::string to_string() const;
+};
+
+/// An ordered list of problems; empty means valid.
+class Diagnostics {
+ public:
+  void add(std::string field, std::string value, std::string rule);
+  void append(const Diagnostics& other);
+  [[nodiscard]] bool ok() const { return items_.empty(); }
+  [[nodiscard]] const std::vector<Diagnostic>& items() const { return items_; }
+  /// One problem per line, in the order found.
+  [[nodiscard]] std::string to_string() const;
+
+ private:
+  std::vector<Diagnostic> items_;
+};
+
+/// Thrown by functions that need valid input (compile(), load_scenario()) when it is not.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(Diagnostics d);
+  [[nodiscard]] const Diagnostics& diagnostics() const { return diagnostics_; }
+
+ private:
+  Diagnostics diagnostics_;
+};
+
+/// Formats a double the way diagnostics and resolved files show it: shortest round-trip form.
+std::string format_number(double x);
+
+}  // namespace tentacle

@@ -1,0 +1,200 @@
+#pragma once
+/// \file scenario_spec.hpp
+/// The validated description of one run: what a scenario file says, with every default filled in.
+///
+/// A scenario file (YAML, see `io/scenario_yaml.hpp`) is read into a `ScenarioSpec`; `validate()`
+/// (`scenario/validate.hpp`) lists every problem at once; `compile()` (`sim/simulation.hpp`) turns a
+/// valid spec into an immutable model. Plain structs only: no YAML here, so the core stays Eigen-only.
+///
+/// Units are SI throughout. Angles are the paper's continuum angles omega = (theta, q) of (2.1), in rad;
+/// arc length s in m, 0 at the base. The rest configuration is straight and vertical, omega_r = (pi/2, pi/2)
+/// (spec §1). Index 0 of every `Channels` array is the theta channel, index 1 the q channel.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tentacle/plant/chain_spec.hpp"
+
+namespace tentacle {
+
+/// One value per channel: [0] theta, [1] q.
+using Channels = std::array<double, 2>;
+
+/// Which plant is simulated (issue 4 adds the chain).
+enum class PlantKind { kDistributed, kChain };
+/// Base boundary condition of the PDE (spec §3.2). kClamped: omega(t, 0) = omega_r (default);
+/// kNeumann: omega_s(t, 0) = 0, the paper's printed (3.3).
+enum class BaseCondition { kClamped, kNeumann };
+/// The term h(omega) of (3.1) (spec §3.3). kPaper: h_theta = rho_b g A int_0^s cos(theta) sin(q);
+/// kPhysical: h = -dV/domega = -rho_b g (l - s) cos(theta) sin(q); kOff: h = 0.
+enum class GravityModel { kPaper, kPhysical, kOff };
+/// Time integrator of the distributed plant. kArs222: L-stable IMEX Runge-Kutta (implicit linear part,
+/// explicit gravity), second order; kRk4: classical explicit RK4, for cross-checks at small dt.
+enum class IntegratorScheme { kArs222, kRk4 };
+
+/// Per-channel PDE coefficients of (3.1), all per unit length (spec §1, erratum E19).
+struct ChannelParams {
+  double I_rho = 1.0e-3;  ///< rotational inertia density, kg m, > 0
+  double EI = 0.1;        ///< bending stiffness, N m^2, > 0
+  double b = 0.06;        ///< viscous damping, N s/rad, >= 0
+  double c = 8.5e-2;      ///< the C coefficient, N/rad, >= 0 (sign set by PlantSpec::c_sign)
+};
+
+/// Initial shape omega(0, s); the arm always starts at rest (omega_t = 0).
+struct InitialShapeSpec {
+  enum class Kind { kStraight, kConstantCurvature, kMode, kTable };
+  Kind kind = Kind::kStraight;
+  Channels kappa{0.0, 0.0};      ///< kConstantCurvature: omega = omega_r + kappa s, rad/m
+  int mode = 1;                  ///< kMode: mode number n >= 1 of the linear free problem
+  Channels amplitude{0.0, 0.0};  ///< kMode: omega = omega_r + amplitude phi_n(s), rad
+  std::vector<double> s;         ///< kTable: arc lengths, strictly increasing, covering [0, l], m
+  std::vector<double> theta;     ///< kTable: theta at s, rad (linear interpolation)
+  std::vector<double> q;         ///< kTable: q at s, rad (empty: q = pi/2)
+};
+
+/// The distributed plant (3.1)-(3.3) and the arm geometry shared by every plant.
+struct PlantSpec {
+  PlantKind kind = PlantKind::kDistributed;
+  double length = 1.0;                      ///< l, m, > 0
+  int dimension = 2;                        ///< 2: planar XOZ, theta only, q = pi/2; 3: theta and q
+  BaseCondition base = BaseCondition::kClamped;
+  int c_sign = +1;                          ///< sigma_C of spec §3.1: +1 (paper, default) or -1 (restoring)
+  GravityModel gravity = GravityModel::kPaper;
+  ChannelParams theta;                      ///< theta-channel coefficients
+  ChannelParams q;                          ///< q-channel coefficients (spec §8: assumed equal to theta)
+  double rho_b = 0.8;                       ///< linear density, kg/m, >= 0
+  double g = 10.0;                          ///< gravitational acceleration, m/s^2, >= 0
+  double area = 4.0e-4;                     ///< section area A, m^2, >= 0 (paper gravity only)
+  std::vector<double> segments{0.5, 1.0};   ///< segment end points s_1 < ... < s_K = l, m
+  int vertebrae = 24;                       ///< vertebrae along the arm (sensing length default l/vertebrae)
+  int nodes = 96;                           ///< N: grid intervals over [0, l] (N + 1 nodes), >= 8
+  InitialShapeSpec initial;
+  ChainSpec chain;                          ///< used when kind == kChain (issue 4)
+};
+
+/// Time stepping and the numerical-failure guard.
+struct IntegratorSpec {
+  IntegratorScheme scheme = IntegratorScheme::kArs222;
+  double dt = 1.0e-3;           ///< s, > 0; every phase duration and sample period is a multiple of it
+  double max_angle = 1.0e3;     ///< |omega| above this (rad) stops the run as diverged
+};
+
+/// Sampling model shared by every sensor. Off by default: a reading every step, exact.
+struct SamplingSpec {
+  double rate_hz = 0.0;         ///< sample rate; 0 = every integrator step. 1/rate a multiple of dt
+  double delay = 0.0;           ///< transport delay, s, >= 0, a multiple of dt
+  double noise_std = 0.0;       ///< Gaussian noise on each value reading (its unit), >= 0
+  double rate_noise_std = 0.0;  ///< Gaussian noise on each rate reading (unit/s), >= 0
+  double quantization = 0.0;    ///< quantisation step of value readings (its unit), 0 = none
+};
+
+/// The angle-sensor network of Problem A (spec §4.1): sensor i reads y_i = int chi^i omega ds with the
+/// cosine weight chi^i of (3.11), support width `width` = rho/j, Lambda = pi^2 / width^2.
+struct AngleNetworkSpec {
+  bool enabled = true;
+  std::vector<double> positions{0.0, 0.5, 1.0};  ///< xi_i in [0, l], strictly increasing, m
+  double width = 0.12012;                        ///< w = rho / j, m, > 0 (Lambda = 684 at 0.12012)
+  enum class Reading { kIntegral, kPoint };
+  Reading reading = Reading::kIntegral;          ///< kPoint: y_i = omega(xi_i) int chi^i ds
+  SamplingSpec sampling;
+};
+
+/// The tip curvature sensor of Problem B (spec §4.2): kappa_m = (omega(l) - omega(l - L_s)) / L_s.
+struct TipCurvatureSpec {
+  bool enabled = true;
+  double length = 0.0;          ///< L_s, m; 0 = one vertebra, l / vertebrae
+  SamplingSpec sampling;
+};
+
+struct SensorsSpec {
+  AngleNetworkSpec angle_network;
+  TipCurvatureSpec tip_curvature;
+};
+
+/// A desired shape omega^lit(s) for Theorem 1.
+struct TargetShapeSpec {
+  enum class Kind { kConstantCurvature, kVertebrae, kTable };
+  Kind kind = Kind::kConstantCurvature;
+  /// kConstantCurvature: omega^lit = omega_0 + kappa (s - s_a), with omega_0 = omega_r (relative = false)
+  /// or omega_0 = omega(s_a) at the start of the phase (relative = true, spec §8 Sequence 2).
+  Channels kappa{0.0, 0.0};
+  bool relative = false;
+  /// kVertebrae: theta_i^d (and q_i^d) at s_i = i l / n, i = 1..n (n = list size), linear in between,
+  /// omega_r at s = 0 (spec §8 Sequence 1). Empty q: q = pi/2.
+  std::vector<double> theta;
+  std::vector<double> q;
+  std::vector<double> s;        ///< kTable: arc lengths (with theta, q as values)
+};
+
+enum class ControllerKind { kNone, kTheorem1, kTheorem2 };
+/// Theorem 1 desired state (spec §6.1).
+enum class DesiredMode { kWsvEquilibrium, kLiteral, kTipEquilibrium };
+/// Theorem 2 desired torque (spec §5.2 rule): kPde: tau_d = EI kappa_d(l); kReduced: (A3.1).
+enum class TauDesired { kPde, kReduced };
+/// How the controller is coupled to the plant. kSampled: evaluated every 1/rate_hz on the sensor
+/// readings, torque held (zero-order hold). kContinuous: the ideal analogue controller of the paper,
+/// evaluated inside the implicit integrator (needs exact, undelayed sensors and a linear law).
+enum class ControlTiming { kSampled, kContinuous };
+/// Which sensors the Theorem 1 weighted state uses once segments are locked (spec §4.1).
+enum class NetworkDomain { kActive, kWhole };
+
+struct ControllerSpec {
+  ControllerKind kind = ControllerKind::kNone;
+  Channels k1{20.0, 20.0};      ///< Theorem 1: k1 (1/rad... N m / rad); Theorem 2: K1 (N m^2 / rad), >= 0
+  Channels k2{8.0, 8.0};        ///< Theorem 1: k2 (N m s / rad); Theorem 2: K2 (N m^2 s / rad), >= 0
+  TargetShapeSpec target;       ///< Theorem 1 literal target
+  DesiredMode desired = DesiredMode::kWsvEquilibrium;
+  NetworkDomain network = NetworkDomain::kActive;
+  Channels kappa_tip{0.0, 0.0}; ///< Theorem 2: kappa_d(l), rad/m
+  TauDesired tau_desired = TauDesired::kPde;
+  ControlTiming timing = ControlTiming::kSampled;
+  double rate_hz = 1000.0;      ///< kSampled: control rate; 1/rate a multiple of dt
+  double torque_limit = 0.0;    ///< |tau| <= limit per channel, N m; 0 = off
+  double torque_rate_limit = 0.0; ///< |dtau/dt| <= limit, N m / s; 0 = off
+  double M = 10.0;              ///< uncertainty bound of Assumption 1, for check-gains, >= 0
+};
+
+/// Open-loop boundary torque tau(t) per channel; times relative to the phase start.
+struct TorqueScheduleSpec {
+  enum class Kind { kConstant, kStep, kRamp };
+  Kind kind = Kind::kConstant;
+  Channels value{0.0, 0.0};     ///< kConstant
+  double at = 0.0;              ///< kStep: switch time, s
+  Channels before{0.0, 0.0};    ///< kStep
+  Channels after{0.0, 0.0};     ///< kStep
+  double start = 0.0;           ///< kRamp: ramp start, s
+  double end = 1.0;             ///< kRamp: ramp end, s, > start
+  Channels from{0.0, 0.0};      ///< kRamp: value up to start
+  Channels to{0.0, 0.0};        ///< kRamp: value from end on
+};
+
+/// One phase of the run: its duration, which segments are locked, and what sets the torque.
+struct PhaseSpec {
+  std::string name;
+  double duration = 4.0;        ///< s, > 0, a multiple of dt
+  std::vector<int> locked;      ///< 1-based segment indices locked during the phase (spec §3.3)
+  TorqueScheduleSpec torque;    ///< used when controller.kind == kNone
+  ControllerSpec controller;    ///< the scenario-level controller with this phase's overrides merged
+};
+
+struct OutputSpec {
+  double sample_every = 1.0e-3;        ///< timeseries.csv row spacing, s; 0 = every step
+  std::vector<double> snapshots;       ///< shapes.csv snapshot times, s (phase-independent, from t = 0)
+  double snapshot_every = 0.0;         ///< in addition, a snapshot every this many s; 0 = off
+};
+
+struct ScenarioSpec {
+  std::string name = "unnamed";
+  std::string description;
+  unsigned long long seed = 1;         ///< seeds every noise source
+  PlantSpec plant;
+  IntegratorSpec integrator;
+  SensorsSpec sensors;
+  ControllerSpec controller;           ///< defaults for every phase (phases may override fields)
+  std::vector<PhaseSpec> phases;
+  OutputSpec output;
+};
+
+}  // namespace tentacle

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per folder of tests/ (tests/<layer>/*_test.cpp), discovered by ctest.
+# Tests reach the source tree (scenarios/, tests/data/) and the CLI through these definitions.
+file(GLOB TENTACLE_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${TENTACLE_TEST_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(layer ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+    if(sources)
+      set(exe tentacle_${layer}_tests)
+      add_executable(${exe} ${sources})
+      target_link_libraries(${exe} PRIVATE tentacle_io fmt::fmt nlohmann_json::nlohmann_json yaml-cpp GTest::gtest_main)
+      target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+      target_compile_definitions(${exe} PRIVATE
+        TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        TENTACLE_CLI="$<TARGET_FILE:tentacle>")
+      add_dependencies(${exe} tentacle)
+      gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()
