@@ -1,0 +1,151 @@
+#pragma once
+/// \file distributed_plant.hpp
+/// The paper's distributed arm model (3.1)-(3.3) as a method-of-lines plant (spec §3).
+///
+/// Per channel ch in {theta, q}, on the active interval s in (s_a, l):
+///
+///   I_rho w_tt = EI w_ss - b w_t + sigma_C c (w - w_r) + h(w),        EI w_s(t, l) = tau(t),
+///
+/// with w_r = pi/2 (straight, vertical), base either clamped, w(t, 0) = w_r (default), or the paper's
+/// neumann w_s(t, 0) = 0 (spec §3.2). sigma_C = +1 is the paper's printed "+C omega" (a negative stiffness,
+/// spec §3.1). h is the paper's gravity h_theta = rho_b g A int_0^s cos(theta) sin(q) ds (and by analogy
+/// h_q = rho_b g A int_0^s sin(theta) cos(q) ds), the physical one -rho_b g (l - s) (cos th sin q,
+/// sin th cos q), or off (spec §3.3).
+///
+/// Space: nodes s_n = n ds, n = 0..N, ds = l / N, second-order differences; the tip torque enters through a
+/// ghost node w_{N+1} = w_{N-1} + 2 ds tau / EI, so w_ss,N = (2 w_{N-1} - 2 w_N + 2 ds tau / EI) / ds^2.
+/// With the trapezoid weights mu_n (ds inside, ds/2 at a free end) this is the exact Euler-Lagrange
+/// system of the discrete energy `energy()`, so it conserves energy when b = 0, h = 0, tau = 0.
+///
+/// Locking (spec §3.3): a locked segment has its nodes frozen (w_t = 0). Locked segments form a proximal
+/// prefix (the free part then starts clamped at the lock angle w(s_a)), a distal suffix (the free part ends
+/// at s_k with EI w_s(s_k^-) = tau: a pure couple passes through the rigid locked part, whose angles then
+/// follow w(s_k) rigidly, its inertia neglected), or everything. `PlantLayout` describes one such pattern.
+///
+/// Time: `Scheme::kArs222` is the L-stable, stiffly accurate IMEX Runge-Kutta scheme ARS(2,2,2) of Ascher,
+/// Ruuth and Spiteri (1997): the linear part (elasticity, C term, damping, boundary torque including a
+/// linear feedback law) is implicit, gravity h is explicit. Each implicit stage is one tridiagonal solve
+/// plus a rank-one Sherman-Morrison correction for the feedback, so a step costs O(N) and does not
+/// allocate. `Scheme::kRk4` is classical explicit RK4 for cross-checks (stable only for small dt).
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "tentacle/core/tridiagonal.hpp"
+#include "tentacle/plant/torque_schedule.hpp"
+#include "tentacle/scenario/scenario_spec.hpp"
+
+namespace tentacle {
+
+/// Where the free (integrated) nodes are for one lock pattern.
+struct PlantLayout {
+  int first_free = 0;        ///< first integrated node
+  int last_free = 0;         ///< last integrated node (the tip node N unless a distal suffix is locked)
+  bool neumann_left = false; ///< node first_free has the base condition w_s = 0 (no node to its left)
+  bool all_locked = false;   ///< nothing moves
+  std::vector<int> locked;   ///< 1-based locked segments
+  [[nodiscard]] int n_free() const { return all_locked ? 0 : last_free - first_free + 1; }
+};
+
+/// Computes the layout of a lock pattern; `locked` must be a validated prefix/suffix/all pattern.
+PlantLayout make_layout(const PlantSpec& plant, const std::vector<int>& locked);
+
+/// The compiled linear operator of one channel for one lock pattern and time step.
+struct ChannelOperator {
+  // A = (EI D2 + sigma_C c) / I_rho on the free nodes (tridiagonal, the rows as described above)
+  Eigen::VectorXd a_lower, a_diag, a_upper;  ///< (n_free)
+  double left_coupling = 0.0;  ///< multiplies the frozen w[first_free - 1] into row 0 (Dirichlet left)
+  double source = 0.0;         ///< constant term -sigma_C c w_r / I_rho on every free row
+  double tip_gain = 0.0;       ///< 2 / (I_rho ds): the torque's contribution to w_tt at the last free node
+  double beta = 0.0;           ///< b / I_rho, 1/s
+  Tridiagonal stage;           ///< (1 + g dt beta) I - (g dt)^2 A, g = 1 - 1/sqrt(2) (ARS222 only)
+  Eigen::VectorXd stage_u;     ///< stage^{-1} (g dt tip_gain e_last) (n_free)
+};
+
+/// Immutable description of the distributed plant: grid, coefficients, one operator set per lock pattern.
+struct DistributedModel {
+  PlantSpec spec;                       ///< the validated plant section
+  IntegratorScheme scheme = IntegratorScheme::kArs222;
+  double dt = 1e-3;                     ///< s
+  double max_angle = 1e3;               ///< rad: divergence guard
+  int n_channels = 1;                   ///< 1 (planar: theta) or 2 (theta, q)
+  int n_nodes = 0;                      ///< N + 1
+  double ds = 0.0;                      ///< l / N, m
+  Eigen::VectorXd s;                    ///< node arc lengths (n_nodes), m
+  std::array<ChannelParams, 2> params;  ///< theta, q
+  double sigma_c = 1.0;                 ///< c_sign
+  std::vector<PlantLayout> layouts;     ///< one per distinct lock pattern (index = layout id)
+  std::vector<std::array<ChannelOperator, 2>> ops;  ///< ops[layout][channel]
+};
+
+/// The boundary torque during one step, per channel:
+///   tau_ch(t, w, v) = offset_ch(t) + a_ch . w + b_ch . v
+/// offset from `schedule` (open loop, evaluated at each stage time) when set, else the constant `offset`
+/// (a held sampled command); a, b (over all n_nodes) are a linear feedback law evaluated implicitly
+/// (the paper's continuous controller), or null. The pointers must outlive the step.
+struct BoundaryTorque {
+  const TorqueSchedule* schedule = nullptr;
+  double schedule_t0 = 0.0;            ///< phase start time, s (schedule times are phase-relative)
+  Channels offset{0.0, 0.0};
+  std::array<const Eigen::VectorXd*, 2> a{nullptr, nullptr};
+  std::array<const Eigen::VectorXd*, 2> b{nullptr, nullptr};
+};
+
+/// Outcome of one step (numerical failure is a value, never an exception).
+enum class PlantStatus { kOk, kNonFinite, kDiverged };
+
+/// Everything that changes. Preallocated by make_distributed_data(); step does not allocate.
+struct DistributedData {
+  double t = 0.0;                        ///< s
+  std::array<Eigen::VectorXd, 2> w;      ///< angles at the nodes (n_nodes), rad; q = pi/2 when planar
+  std::array<Eigen::VectorXd, 2> v;      ///< angle rates (n_nodes), rad/s
+  std::array<Eigen::VectorXd, 2> lock_ref;  ///< w at the start of the phase (rigid locked suffix)
+  Channels tau{0.0, 0.0};                ///< torque applied at the end of the last step, N m
+  int layout = 0;                        ///< active layout id
+  // feedback cache for the active layout: c = g dt a + b restricted to free nodes, and c . u
+  std::array<Eigen::VectorXd, 2> fb_c;
+  std::array<double, 2> fb_cu{0.0, 0.0};
+  std::array<const Eigen::VectorXd*, 2> fb_a{nullptr, nullptr}, fb_b{nullptr, nullptr};
+  // workspace
+  std::array<Eigen::VectorXd, 2> w0, v0, rw, rv, i2, g1, g2, wk, vk;
+  std::array<std::array<Eigen::VectorXd, 4>, 2> kw, kv;  // RK4 stages
+  std::array<Eigen::VectorXd, 2> h;      ///< gravity term h at the nodes (n_nodes), N
+};
+
+/// Compiles the plant for the given lock patterns (one layout per entry). Throws InputError if the
+/// spec is invalid and std::runtime_error if a stage matrix is singular (a numerical impossibility for
+/// valid input, reported loudly).
+DistributedModel compile_distributed(const PlantSpec& plant, const IntegratorSpec& integ,
+                                     const std::vector<std::vector<int>>& lock_patterns);
+
+/// Allocates the data and sets the initial shape (at rest). Layout 0 active.
+DistributedData make_distributed_data(const DistributedModel& m);
+
+/// Switches to another lock pattern at the current state: remembers the lock angles and clears the
+/// rates of the newly frozen nodes. Call between steps (phase change). Throws on a bad id.
+void set_layout(const DistributedModel& m, DistributedData& d, int layout);
+
+/// Declares the linear feedback law used by the following steps (null pointers: none). Precomputes the
+/// Sherman-Morrison scalars for the active layout. Call after set_layout, between steps.
+void set_feedback(const DistributedModel& m, DistributedData& d, const std::array<const Eigen::VectorXd*, 2>& a,
+                  const std::array<const Eigen::VectorXd*, 2>& b);
+
+/// Advances the state by m.dt under the torque `u` (whose a/b must be those given to set_feedback).
+PlantStatus step_distributed(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u);
+
+/// Gravity term h(w) of (3.1) at every node into d.h (zero when gravity is off). No allocation.
+void compute_gravity(const DistributedModel& m, DistributedData& d);
+
+/// Discrete energy (J): sum_n mu_n [I_rho v_n^2 / 2 - sigma_C c (w_n - w_r)^2 / 2]
+/// + EI sum (w_{n+1} - w_n)^2 / (2 ds) - tau_ch (w_N - w_r), summed over channels, free nodes only.
+double energy(const DistributedModel& m, const DistributedData& d, const Channels& tau);
+
+/// The initial shape of the spec sampled at the nodes (channel 0: theta, 1: q).
+std::array<Eigen::VectorXd, 2> initial_shape(const DistributedModel& m);
+
+/// Human-readable status name ("ok", "non_finite", "diverged").
+const char* to_string(PlantStatus s);
+
+}  // namespace tentacle
