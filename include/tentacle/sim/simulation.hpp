@@ -1,0 +1,115 @@
+#pragma once
+/// \file simulation.hpp
+/// One run of a scenario: spec -> compile -> Model (immutable) -> make_data -> Data (all that changes) -> step.
+///
+///   ScenarioSpec spec = ...;                  // validated (scenario/validate.hpp)
+///   const Model model = compile(spec);        // throws InputError on invalid input
+///   Data data = make_data(model);             // allocates everything once
+///   while (step(model, data) == RunStatus::kRunning) { ... }
+///
+/// `step` advances one integrator step dt:
+///   1. phase bookkeeping: at a phase boundary, switch the lock layout (spec §3.3), design the phase's
+///      controller from the design model (control/controller_design.hpp) and declare its law to the plant;
+///   2. sense: every sensor reads the plant through its own linear functional (exact), then through its
+///      sampling model (rate, delay, noise, quantisation) into `Data::readings`;
+///   3. control: a sampled controller computes the torque from `Data::readings` only, at its rate, held
+///      between updates (zero-order hold), then saturation and rate limits; a continuous controller (the
+///      paper's ideal analogue law, ControlTiming::kContinuous) is applied inside the implicit integrator
+///      through its LinearLaw composed with the sensor functionals; an open-loop phase follows its schedule;
+///   4. integrate the plant (plant/distributed_plant.hpp) and check for non-finite or diverging values.
+/// After a failure the status stays failed and the data hold the last state reached.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tentacle/control/controller.hpp"
+#include "tentacle/control/controller_design.hpp"
+#include "tentacle/plant/distributed_plant.hpp"
+#include "tentacle/plant/torque_schedule.hpp"
+#include "tentacle/scenario/scenario_spec.hpp"
+#include "tentacle/sensing/angle_network.hpp"
+#include "tentacle/sensing/backbone_basis.hpp"
+#include "tentacle/sensing/readings.hpp"
+#include "tentacle/sensing/sampler.hpp"
+#include "tentacle/sensing/tip_curvature.hpp"
+
+namespace tentacle {
+
+/// A sensor functional stored densely over its non-zero range [begin, begin + values.size()).
+struct SparseRow {
+  int begin = 0;
+  Eigen::VectorXd values;
+  [[nodiscard]] double dot(const Eigen::VectorXd& x) const { return values.dot(x.segment(begin, values.size())); }
+};
+SparseRow make_sparse_row(const Eigen::VectorXd& dense);
+
+/// One compiled phase.
+struct PhaseModel {
+  PhaseSpec spec;
+  int layout = 0;                    ///< index into Model::plant.layouts
+  std::int64_t first_step = 0;       ///< global index of the phase's first step
+  std::int64_t n_steps = 0;
+  double t_start = 0.0, t_end = 0.0; ///< s
+  double sensing_begin = 0.0;        ///< s_a of the sensing domain (active part or 0 for NetworkDomain::kWhole)
+  AngleNetworkModel network;         ///< weights on the phase's sensing domain
+  std::vector<SparseRow> network_rows;
+  TorqueSchedule schedule;
+  int control_period_steps = 1;
+};
+
+struct Model {
+  ScenarioSpec spec;
+  DistributedModel plant;
+  BackboneBasis basis;               ///< the plant's samples as seen by the sensors
+  std::vector<PhaseModel> phases;
+  TipCurvatureModel tip;
+  SparseRow tip_row;
+  int n_sensors = 0;                 ///< angle network sensors (0 when disabled)
+  bool has_network = false, has_tip = false;
+  std::int64_t total_steps = 0;
+  double t_end = 0.0;                ///< s
+};
+
+enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed };
+const char* to_string(RunStatus s);
+
+/// What the phase's controller design produced (for outputs and diagnostics).
+struct PhaseDesign {
+  ControllerKind kind = ControllerKind::kNone;
+  Theorem1Design t1;
+  Theorem2Design t2;
+};
+
+struct Data {
+  DistributedData plant;
+  Readings exact;                    ///< ideal readings of the current state
+  Readings readings;                 ///< delivered readings (after the sampling model): the controller's input
+  SampledBank network_bank, tip_bank;
+  Rng rng;
+  std::unique_ptr<Controller> controller;
+  LinearLaw law;
+  std::array<Eigen::VectorXd, 2> fb_a, fb_b;  ///< continuous law composed with the sensors (n_nodes)
+  bool continuous = false;
+  Channels tau_cmd{0.0, 0.0};        ///< held command of a sampled controller, N m
+  Channels tau_prev{0.0, 0.0};       ///< last command, for the rate limit
+  std::vector<PhaseDesign> designs;  ///< one per phase begun
+  std::vector<double> buffer;        ///< exact signals handed to the sampling banks
+  int phase = -1;
+  std::int64_t step = 0;             ///< steps taken
+  RunStatus status = RunStatus::kRunning;
+  std::string message;               ///< why the run stopped (failures)
+  double t_fail = 0.0;               ///< s
+};
+
+/// Compiles a validated spec (validation runs again here; InputError lists every problem).
+Model compile(const ScenarioSpec& spec);
+/// Allocates and initialises (state at t = 0, first phase begun, sensors read once).
+Data make_data(const Model& m);
+/// One step, as described above. Returns the status after the step.
+RunStatus step(const Model& m, Data& d);
+/// Time of the data, s.
+inline double time_of(const Data& d) { return d.plant.t; }
+
+}  // namespace tentacle

@@ -1,0 +1,279 @@
+#include "tentacle/sim/simulation.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "tentacle/core/diagnostics.hpp"
+#include "tentacle/scenario/validate.hpp"
+
+namespace tentacle {
+
+SparseRow make_sparse_row(const Eigen::VectorXd& dense) {
+  SparseRow r;
+  int lo = -1, hi = -1;
+  for (int i = 0; i < dense.size(); ++i)
+    if (dense(i) != 0.0) {
+      if (lo < 0) lo = i;
+      hi = i;
+    }
+  if (lo < 0) return r;
+  r.begin = lo;
+  r.values = dense.segment(lo, hi - lo + 1);
+  return r;
+}
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::kRunning: return "running";
+    case RunStatus::kFinished: return "ok";
+    case RunStatus::kNonFinite: return "non_finite";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kDesignFailed: return "design_failed";
+  }
+  return "unknown";
+}
+
+Model compile(const ScenarioSpec& spec) {
+  if (Diagnostics diags = validate(spec); !diags.ok()) throw InputError(diags);
+  Model m;
+  m.spec = spec;
+  // one plant layout per distinct lock pattern
+  std::vector<std::vector<int>> patterns;
+  std::vector<int> layout_of;
+  for (const auto& ph : spec.phases) {
+    std::vector<int> locked = ph.locked;
+    std::sort(locked.begin(), locked.end());
+    auto it = std::find(patterns.begin(), patterns.end(), locked);
+    if (it == patterns.end()) {
+      patterns.push_back(locked);
+      layout_of.push_back(static_cast<int>(patterns.size()) - 1);
+    } else {
+      layout_of.push_back(static_cast<int>(it - patterns.begin()));
+    }
+  }
+  m.plant = compile_distributed(spec.plant, spec.integrator, patterns);
+  m.basis.kind = BackboneBasis::Kind::kNodes;
+  m.basis.s = m.plant.s;
+  const double l = spec.plant.length, dt = spec.integrator.dt;
+  m.has_network = spec.sensors.angle_network.enabled;
+  m.has_tip = spec.sensors.tip_curvature.enabled;
+  m.n_sensors = m.has_network ? static_cast<int>(spec.sensors.angle_network.positions.size()) : 0;
+  if (m.has_tip) {
+    const double Ls = spec.sensors.tip_curvature.length > 0 ? spec.sensors.tip_curvature.length
+                                                            : l / spec.plant.vertebrae;
+    m.tip = compile_tip_curvature(Ls, m.basis, l);
+    m.tip_row = make_sparse_row(m.tip.P);
+  }
+  // phases: step ranges, sensing domains, schedules
+  std::int64_t first = 0;
+  double t = 0.0;
+  for (std::size_t k = 0; k < spec.phases.size(); ++k) {
+    PhaseModel p;
+    p.spec = spec.phases[k];
+    p.layout = layout_of[k];
+    p.first_step = first;
+    p.n_steps = std::llround(p.spec.duration / dt);
+    p.t_start = t;
+    p.t_end = t + static_cast<double>(p.n_steps) * dt;
+    const PlantLayout& lay = m.plant.layouts[p.layout];
+    const double s_active = lay.all_locked ? l : (lay.neumann_left ? 0.0 : m.plant.s(lay.first_free - 1));
+    p.sensing_begin = p.spec.controller.network == NetworkDomain::kWhole ? 0.0 : s_active;
+    if (m.has_network) {
+      p.network = compile_angle_network(spec.sensors.angle_network, m.basis, p.sensing_begin, l);
+      for (const auto& W : p.network.W) p.network_rows.push_back(make_sparse_row(W));
+    }
+    p.schedule = TorqueSchedule(p.spec.torque);
+    if (p.spec.controller.kind != ControllerKind::kNone && p.spec.controller.timing == ControlTiming::kSampled)
+      p.control_period_steps = std::max(1, static_cast<int>(std::lround(1.0 / (p.spec.controller.rate_hz * dt))));
+    first += p.n_steps;
+    t = p.t_end;
+    m.phases.push_back(std::move(p));
+  }
+  m.total_steps = first;
+  m.t_end = t;
+  return m;
+}
+
+namespace {
+
+// exact readings of the current state through the phase's functionals, then the sampling banks
+void sense(const Model& m, Data& d) {
+  const PhaseModel& ph = m.phases[d.phase];
+  const int nc = m.plant.n_channels;
+  std::size_t k = 0;
+  for (int ch = 0; ch < nc; ++ch)
+    for (int i = 0; i < m.n_sensors; ++i) {
+      d.exact.y[ch](i) = ph.network_rows[i].dot(d.plant.w[ch]);
+      d.buffer[k++] = d.exact.y[ch](i);
+    }
+  for (int ch = 0; ch < nc; ++ch)
+    for (int i = 0; i < m.n_sensors; ++i) {
+      d.exact.y_rate[ch](i) = ph.network_rows[i].dot(d.plant.v[ch]);
+      d.buffer[k++] = d.exact.y_rate[ch](i);
+    }
+  if (m.n_sensors > 0) d.network_bank.update(d.step, d.buffer.data(), d.rng);
+  if (m.has_tip) {
+    for (int ch = 0; ch < nc; ++ch) {
+      d.exact.kappa_m[ch] = m.tip_row.dot(d.plant.w[ch]);
+      d.exact.kappa_m_rate[ch] = m.tip_row.dot(d.plant.v[ch]);
+      d.buffer[ch] = d.exact.kappa_m[ch];
+      d.buffer[nc + ch] = d.exact.kappa_m_rate[ch];
+    }
+    d.tip_bank.update(d.step, d.buffer.data(), d.rng);
+  }
+  // delivered readings
+  d.exact.t = d.readings.t = d.plant.t;
+  k = 0;
+  const auto& held = d.network_bank.held();
+  for (int ch = 0; ch < nc; ++ch)
+    for (int i = 0; i < m.n_sensors; ++i) d.readings.y[ch](i) = held[k++];
+  for (int ch = 0; ch < nc; ++ch)
+    for (int i = 0; i < m.n_sensors; ++i) d.readings.y_rate[ch](i) = held[k++];
+  if (m.has_tip) {
+    const auto& th = d.tip_bank.held();
+    for (int ch = 0; ch < nc; ++ch) {
+      d.readings.kappa_m[ch] = th[ch];
+      d.readings.kappa_m_rate[ch] = th[nc + ch];
+    }
+  }
+}
+
+// the continuous law tau = offset + sum dy_i y_i + ... composed with the sensor functionals: a . w + b . v
+void compose_feedback(const Model& m, Data& d, const PhaseModel& ph) {
+  for (int ch = 0; ch < m.plant.n_channels; ++ch) {
+    d.fb_a[ch].setZero();
+    d.fb_b[ch].setZero();
+    for (int i = 0; i < m.n_sensors && d.law.dy[ch].size() > 0; ++i) {
+      d.fb_a[ch] += d.law.dy[ch](i) * ph.network.W[i];
+      d.fb_b[ch] += d.law.dy_rate[ch](i) * ph.network.W[i];
+    }
+    if (m.has_tip) {
+      d.fb_a[ch] += d.law.dkappa[ch] * m.tip.P;
+      d.fb_b[ch] += d.law.dkappa_rate[ch] * m.tip.P;
+    }
+  }
+  std::array<const Eigen::VectorXd*, 2> a{&d.fb_a[0], m.plant.n_channels > 1 ? &d.fb_a[1] : nullptr};
+  std::array<const Eigen::VectorXd*, 2> b{&d.fb_b[0], m.plant.n_channels > 1 ? &d.fb_b[1] : nullptr};
+  set_feedback(m.plant, d.plant, a, b);
+}
+
+void fail(Data& d, RunStatus s, std::string msg) {
+  d.status = s;
+  d.message = std::move(msg);
+  d.t_fail = d.plant.t;
+}
+
+// switches layout, designs the controller, declares a continuous law
+void begin_phase(const Model& m, Data& d, int p) {
+  d.phase = p;
+  const PhaseModel& ph = m.phases[p];
+  set_layout(m.plant, d.plant, ph.layout);
+  d.controller.reset();
+  d.continuous = false;
+  PhaseDesign design;
+  const ControllerSpec& c = ph.spec.controller;
+  design.kind = c.kind;
+  if (c.kind == ControllerKind::kTheorem1) {
+    design.t1 = design_theorem1(m.plant, ph.layout, ph.network, c, d.plant.w);
+    if (!design.t1.ok) {
+      d.designs.push_back(design);
+      fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t1.message);
+      return;
+    }
+    d.controller = std::make_unique<Theorem1Controller>(design.t1.gains);
+  } else if (c.kind == ControllerKind::kTheorem2) {
+    design.t2 = design_theorem2(m.plant, ph.layout, c, d.plant.w);
+    if (!design.t2.ok) {
+      d.designs.push_back(design);
+      fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t2.message);
+      return;
+    }
+    d.controller = std::make_unique<Theorem2Controller>(design.t2.gains);
+  }
+  d.designs.push_back(std::move(design));
+  if (d.controller && c.timing == ControlTiming::kContinuous) {
+    d.controller->linear_law(d.law);
+    d.continuous = true;
+    compose_feedback(m, d, ph);
+  }
+}
+
+void apply_limits(const ControllerSpec& c, double period, Data& d) {
+  for (int ch = 0; ch < 2; ++ch) {
+    double tau = d.tau_cmd[ch];
+    if (c.torque_rate_limit > 0) {
+      const double dmax = c.torque_rate_limit * period;
+      tau = std::clamp(tau, d.tau_prev[ch] - dmax, d.tau_prev[ch] + dmax);
+    }
+    if (c.torque_limit > 0) tau = std::clamp(tau, -c.torque_limit, c.torque_limit);
+    d.tau_cmd[ch] = tau;
+    d.tau_prev[ch] = tau;
+  }
+}
+
+}  // namespace
+
+Data make_data(const Model& m) {
+  Data d;
+  d.plant = make_distributed_data(m.plant);
+  d.rng = Rng(m.spec.seed);
+  const int nc = m.plant.n_channels;
+  for (int ch = 0; ch < 2; ++ch) {
+    for (auto* r : {&d.exact, &d.readings}) {
+      r->y[ch] = Eigen::VectorXd::Zero(m.n_sensors);
+      r->y_rate[ch] = Eigen::VectorXd::Zero(m.n_sensors);
+    }
+    d.fb_a[ch] = Eigen::VectorXd::Zero(m.plant.n_nodes);
+    d.fb_b[ch] = Eigen::VectorXd::Zero(m.plant.n_nodes);
+  }
+  d.network_bank.configure(m.spec.sensors.angle_network.sampling, nc * m.n_sensors, nc * m.n_sensors, m.spec.integrator.dt);
+  d.tip_bank.configure(m.spec.sensors.tip_curvature.sampling, nc, nc, m.spec.integrator.dt);
+  d.buffer.assign(std::max(2 * nc * m.n_sensors, 2 * nc), 0.0);
+  begin_phase(m, d, 0);
+  return d;
+}
+
+RunStatus step(const Model& m, Data& d) {
+  if (d.status != RunStatus::kRunning) return d.status;
+  // 1. phase bookkeeping
+  while (d.step >= m.phases[d.phase].first_step + m.phases[d.phase].n_steps) {
+    if (d.phase + 1 >= static_cast<int>(m.phases.size())) {
+      d.status = RunStatus::kFinished;
+      return d.status;
+    }
+    begin_phase(m, d, d.phase + 1);
+    if (d.status != RunStatus::kRunning) return d.status;
+  }
+  const PhaseModel& ph = m.phases[d.phase];
+  // 2. sense
+  sense(m, d);
+  // 3. control
+  BoundaryTorque u;
+  if (!d.controller) {
+    u.schedule = &ph.schedule;
+    u.schedule_t0 = ph.t_start;
+  } else if (d.continuous) {
+    u.offset = d.law.offset;
+    u.a = d.plant.fb_a;
+    u.b = d.plant.fb_b;
+  } else {
+    if ((d.step - ph.first_step) % ph.control_period_steps == 0) {
+      d.controller->compute(d.readings, d.tau_cmd);
+      apply_limits(ph.spec.controller, ph.control_period_steps * m.spec.integrator.dt, d);
+    }
+    u.offset = d.tau_cmd;
+  }
+  // 4. integrate
+  const PlantStatus ps = step_distributed(m.plant, d.plant, u);
+  ++d.step;
+  if (ps == PlantStatus::kNonFinite)
+    fail(d, RunStatus::kNonFinite, "non-finite state or torque at t = " + format_number(d.plant.t) + " s");
+  else if (ps == PlantStatus::kDiverged)
+    fail(d, RunStatus::kDiverged, "an angle exceeded integrator.max_angle = " + format_number(m.plant.max_angle) +
+                                      " rad at t = " + format_number(d.plant.t) + " s");
+  else if (d.step >= m.total_steps)
+    d.status = RunStatus::kFinished;
+  return d.status;
+}
+
+}  // namespace tentacle
