@@ -7,6 +7,8 @@ namespace tentacle {
 
 struct ChainSpec {
   int links = 24;  ///< number of rigid vertebrae
+
+  bool operator==(const ChainSpec&) const = default;  ///< field-by-field, exact
 };
 
 }  // namespace tentacle

@@ -40,6 +40,8 @@ struct ChannelParams {
   double EI = 0.1;        ///< bending stiffness, N m^2, > 0
   double b = 0.06;        ///< viscous damping, N s/rad, >= 0
   double c = 8.5e-2;      ///< the C coefficient, N/rad, >= 0 (sign set by PlantSpec::c_sign)
+
+  bool operator==(const ChannelParams&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// Initial shape omega(0, s); the arm always starts at rest (omega_t = 0).
@@ -52,6 +54,8 @@ struct InitialShapeSpec {
   std::vector<double> s;         ///< kTable: arc lengths, strictly increasing, covering [0, l], m
   std::vector<double> theta;     ///< kTable: theta at s, rad (linear interpolation)
   std::vector<double> q;         ///< kTable: q at s, rad (empty: q = pi/2)
+
+  bool operator==(const InitialShapeSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// The distributed plant (3.1)-(3.3) and the arm geometry shared by every plant.
@@ -72,6 +76,8 @@ struct PlantSpec {
   int nodes = 96;                           ///< N: grid intervals over [0, l] (N + 1 nodes), >= 8
   InitialShapeSpec initial;
   ChainSpec chain;                          ///< used when kind == kChain (issue 4)
+
+  bool operator==(const PlantSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// Time stepping and the numerical-failure guard.
@@ -79,6 +85,8 @@ struct IntegratorSpec {
   IntegratorScheme scheme = IntegratorScheme::kArs222;
   double dt = 1.0e-3;           ///< s, > 0; every phase duration and sample period is a multiple of it
   double max_angle = 1.0e3;     ///< |omega| above this (rad) stops the run as diverged
+
+  bool operator==(const IntegratorSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// Sampling model shared by every sensor. Off by default: a reading every step, exact.
@@ -88,6 +96,8 @@ struct SamplingSpec {
   double noise_std = 0.0;       ///< Gaussian noise on each value reading (its unit), >= 0
   double rate_noise_std = 0.0;  ///< Gaussian noise on each rate reading (unit/s), >= 0
   double quantization = 0.0;    ///< quantisation step of value readings (its unit), 0 = none
+
+  bool operator==(const SamplingSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// The angle-sensor network of Problem A (spec §4.1): sensor i reads y_i = int chi^i omega ds with the
@@ -99,6 +109,8 @@ struct AngleNetworkSpec {
   enum class Reading { kIntegral, kPoint };
   Reading reading = Reading::kIntegral;          ///< kPoint: y_i = omega(xi_i) int chi^i ds
   SamplingSpec sampling;
+
+  bool operator==(const AngleNetworkSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// The tip curvature sensor of Problem B (spec §4.2): kappa_m = (omega(l) - omega(l - L_s)) / L_s.
@@ -106,11 +118,15 @@ struct TipCurvatureSpec {
   bool enabled = true;
   double length = 0.0;          ///< L_s, m; 0 = one vertebra, l / vertebrae
   SamplingSpec sampling;
+
+  bool operator==(const TipCurvatureSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 struct SensorsSpec {
   AngleNetworkSpec angle_network;
   TipCurvatureSpec tip_curvature;
+
+  bool operator==(const SensorsSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// A desired shape omega^lit(s) for Theorem 1.
@@ -126,6 +142,8 @@ struct TargetShapeSpec {
   std::vector<double> theta;
   std::vector<double> q;
   std::vector<double> s;        ///< kTable: arc lengths (with theta, q as values)
+
+  bool operator==(const TargetShapeSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 enum class ControllerKind { kNone, kTheorem1, kTheorem2 };
@@ -154,6 +172,8 @@ struct ControllerSpec {
   double torque_limit = 0.0;    ///< |tau| <= limit per channel, N m; 0 = off
   double torque_rate_limit = 0.0; ///< |dtau/dt| <= limit, N m / s; 0 = off
   double M = 10.0;              ///< uncertainty bound of Assumption 1, for check-gains, >= 0
+
+  bool operator==(const ControllerSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// Open-loop boundary torque tau(t) per channel; times relative to the phase start.
@@ -168,6 +188,8 @@ struct TorqueScheduleSpec {
   double end = 1.0;             ///< kRamp: ramp end, s, > start
   Channels from{0.0, 0.0};      ///< kRamp: value up to start
   Channels to{0.0, 0.0};        ///< kRamp: value from end on
+
+  bool operator==(const TorqueScheduleSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 /// One phase of the run: its duration, which segments are locked, and what sets the torque.
@@ -177,12 +199,16 @@ struct PhaseSpec {
   std::vector<int> locked;      ///< 1-based segment indices locked during the phase (spec §3.3)
   TorqueScheduleSpec torque;    ///< used when controller.kind == kNone
   ControllerSpec controller;    ///< the scenario-level controller with this phase's overrides merged
+
+  bool operator==(const PhaseSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 struct OutputSpec {
   double sample_every = 1.0e-3;        ///< timeseries.csv row spacing, s; 0 = every step
   std::vector<double> snapshots;       ///< shapes.csv snapshot times, s (phase-independent, from t = 0)
   double snapshot_every = 0.0;         ///< in addition, a snapshot every this many s; 0 = off
+
+  bool operator==(const OutputSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 struct ScenarioSpec {
@@ -195,6 +221,8 @@ struct ScenarioSpec {
   ControllerSpec controller;           ///< defaults for every phase (phases may override fields)
   std::vector<PhaseSpec> phases;
   OutputSpec output;
+
+  bool operator==(const ScenarioSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 }  // namespace tentacle

@@ -1,0 +1,52 @@
+// The embedded default scenario: exactly scenarios/paper/seq1.yaml (a test compares the two).
+#include "tentacle/io/scenario_yaml.hpp"
+
+namespace tentacle {
+
+const std::string& default_scenario_yaml() {
+  static const std::string text = R"yaml(# Problem A, Sequence 1 (paper Section 5, Fig. 6 and Fig. 8; spec §8).
+# Both segments free; the angle-sensor network xi = (0, 0.5, 1) m with w = 0.12012 m (Lambda = 684)
+# feeds law (4.2) with k1 = 20, k2 = 8 towards theta_i^d = pi/2 - i pi/14 at s_i = i/24.
+name: seq1
+description: "Problem A, Sequence 1: both segments bend towards kappa = -pi/14 per vertebra (-5.3856 rad/m)"
+seed: 1
+plant:
+  kind: distributed
+  length: 1.0
+  dimension: 2
+  base: clamped            # spec §3.2 (the paper prints neumann: see literal/)
+  c_sign: 1                # spec §3.1: the paper's +C omega
+  gravity: paper
+  theta: {I_rho: 1.0e-3, EI: 0.1, b: 0.06, c: 8.5e-2}   # c printed as 8.5e2: erratum E20
+  rho_b: 0.8
+  g: 10.0
+  area: 4.0e-4
+  segments: [0.5, 1.0]
+  vertebrae: 24
+  nodes: 96
+  initial: {kind: straight}
+integrator: {scheme: ars222, dt: 1.0e-3}
+sensors:
+  angle_network: {positions: [0.0, 0.5, 1.0], width: 0.12012, reading: integral}
+  tip_curvature: {length: 0.0}
+controller:
+  kind: theorem1
+  k1: [20.0, 20.0]
+  k2: [8.0, 8.0]
+  desired: wsv_equilibrium
+  timing: continuous
+  target:                 # theta_i^d = pi/2 - i pi/14 at s_i = i/24, i.e. kappa = -(pi/14)/(1/24) = -12 pi/7
+    kind: constant_curvature
+    kappa: [-5.385587406153931, 0.0]
+phases:
+  - name: sequence1
+    duration: 4.0
+    locked: []
+output:
+  sample_every: 1.0e-3
+  snapshots: [0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0]
+)yaml";
+  return text;
+}
+
+}  // namespace tentacle

@@ -1,0 +1,43 @@
+// Entry points of the scenario YAML layer: text or file -> tree -> overrides -> spec.
+#include "tentacle/io/scenario_yaml.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "yaml_detail.hpp"
+
+namespace tentacle {
+
+ScenarioSpec parse_scenario(const std::string& yaml_text, const std::vector<std::string>& overrides,
+                            Diagnostics& diags) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& ex) {
+    diags.add("yaml", "",
+              "syntax error at line " + std::to_string(ex.mark.line + 1) + ", column " +
+                  std::to_string(ex.mark.column + 1) + ": " + ex.msg);
+    Diagnostics none;
+    return yaml_detail::read_spec(YAML::Node(), none);  // the defaults, with the implicit phase
+  }
+  yaml_detail::apply_overrides(root, overrides, diags);
+  return yaml_detail::read_spec(root, diags);
+}
+
+ScenarioSpec load_scenario_file(const std::string& path, const std::vector<std::string>& overrides,
+                                Diagnostics& diags) {
+  std::error_code ec;
+  std::ifstream in;
+  if (!std::filesystem::is_directory(path, ec)) in.open(path, std::ios::binary);
+  std::ostringstream text;
+  if (in.is_open()) text << in.rdbuf();
+  if (!in.is_open() || in.bad()) {
+    diags.add(path, "", "cannot read the scenario file");
+    Diagnostics none;
+    return yaml_detail::read_spec(YAML::Node(), none);
+  }
+  return parse_scenario(text.str(), overrides, diags);
+}
+
+}  // namespace tentacle

@@ -1,2 +1,0 @@
-// placeholder so tentacle_io has a source until scenario parsing lands
-namespace tentacle { int tentacle_io_placeholder() { return 0; } }
