@@ -29,10 +29,10 @@ if(TENTACLE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# ---- tentacle::core: kinematics, plants, sensing, control, simulation (Eigen only) ----------
+# ---- tentacle::core: kinematics, plants, sensing, control, scenario rules, simulation (Eigen only)
 file(GLOB TENTACLE_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/kinematics/*.cpp src/plant/*.cpp src/plant/*/*.cpp src/sensing/*.cpp
-  src/control/*.cpp src/sim/*.cpp)
+  src/control/*.cpp src/sim/*.cpp src/scenario/*.cpp)
 add_library(tentacle_core ${TENTACLE_CORE_SOURCES})
 add_library(tentacle::core ALIAS tentacle_core)
 set_target_properties(tentacle_core PROPERTIES EXPORT_NAME core OUTPUT_NAME tentacle_core)
@@ -44,7 +44,7 @@ target_compile_features(tentacle_core PUBLIC cxx_std_20)
 tentacle_set_warnings(tentacle_core)
 
 # ---- tentacle::io: scenario files, outputs (yaml-cpp, fmt, nlohmann-json) --------------------
-file(GLOB TENTACLE_IO_SOURCES CONFIGURE_DEPENDS src/scenario/*.cpp src/io/*.cpp)
+file(GLOB TENTACLE_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
 add_library(tentacle_io ${TENTACLE_IO_SOURCES})
 add_library(tentacle::io ALIAS tentacle_io)
 set_target_properties(tentacle_io PROPERTIES EXPORT_NAME io OUTPUT_NAME tentacle_io)

@@ -1,3 +1,97 @@
-// Placeholder entry point; the real CLI lands with the foundation issue.
-#include <cstdio>
-int main() { std::puts("tentacle " TENTACLE_VERSION); return 0; }
+// tentacle: simulate tentacle arms and control their shape (see README.md for a tour).
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "tentacle/core/diagnostics.hpp"
+#include "tentacle/io/run_writer.hpp"
+#include "tentacle/io/scenario_yaml.hpp"
+
+using namespace tentacle;
+
+int main(int argc, char** argv) {
+  CLI::App app{"tentacle: simulation and shape control of tentacle arms (continuum robot arms with an elastic backbone)"};
+  app.set_version_flag("--version", std::string("tentacle ") + TENTACLE_VERSION);
+  app.require_subcommand(1);
+
+  // run
+  std::string scenario, out_dir = "tentacle-out";
+  std::vector<std::string> sets;
+  bool quiet = false, plot = false;
+  auto* run = app.add_subcommand("run", "Run a scenario (the embedded default, the paper's Sequence 1, without one)");
+  run->add_option("scenario", scenario, "Scenario YAML file");
+  run->add_option("--out", out_dir, "Output directory")->capture_default_str();
+  run->add_option("--set", sets, "Override a field: path=value (e.g. plant.theta.EI=0.2, phases[0].duration=2)");
+  run->add_flag("--quiet", quiet, "No progress line or final report");
+  run->add_flag("--plot", plot, "Also make the figures (tentacle plot DIR)");
+
+  // validate
+  std::string vscenario;
+  std::vector<std::string> vsets;
+  auto* val = app.add_subcommand("validate", "Check a scenario file and report every problem");
+  val->add_option("scenario", vscenario, "Scenario YAML file")->required();
+  val->add_option("--set", vsets, "Override a field: path=value");
+
+  // show-default
+  auto* show = app.add_subcommand("show-default", "Print the embedded default scenario (Sequence 1) as YAML");
+
+  // plot
+  std::string run_dir;
+  auto* plt = app.add_subcommand("plot", "Make the figures of a run directory (PNG and SVG, matplotlib)");
+  plt->add_option("run_dir", run_dir, "Run directory written by tentacle run")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return cli::kExitInvalid;
+  }
+
+  try {
+    if (*show) {
+      std::cout << default_scenario_yaml();
+      return cli::kExitOk;
+    }
+    if (*val) {
+      const auto spec = cli::load_valid_scenario(vscenario, vsets);
+      if (!spec) return cli::kExitInvalid;
+      std::cout << vscenario << ": valid (" << spec->phases.size() << " phase" << (spec->phases.size() == 1 ? "" : "s")
+                << ")\n";
+      return cli::kExitOk;
+    }
+    if (*plt) return cli::run_plot_script(run_dir);
+    if (*run) {
+      const auto spec = cli::load_valid_scenario(scenario, sets);
+      if (!spec) return cli::kExitInvalid;
+      RunOptions opts;
+      opts.out_dir = out_dir;
+      opts.progress = !quiet;
+      const RunOutcome r = run_to_directory(*spec, opts, std::cerr);
+      if (!quiet)
+        std::cerr << "tentacle: " << spec->name << ": " << to_string(r.status) << " (" << r.message << "), t = "
+                  << r.t_end << " s, " << r.steps << " steps, " << r.wall_seconds << " s wall; wrote " << out_dir
+                  << "/\n";
+      int rc = r.exit_code;
+      if (plot) {
+        const int prc = cli::run_plot_script(out_dir);
+        if (rc == 0 && prc != 0) rc = prc;
+      }
+      return rc;
+    }
+  } catch (const InputError& e) {
+    std::cerr << e.what();
+    return cli::kExitInvalid;
+  } catch (const std::exception& e) {
+    std::cerr << "tentacle: error: " << e.what() << "\n";
+    return cli::kExitFailed;
+  }
+  return cli::kExitOk;
+}

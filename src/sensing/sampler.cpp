@@ -30,6 +30,7 @@ void SampledBank::configure(const SamplingSpec& spec, int n_values, int n_rates,
   ring_.assign(static_cast<std::size_t>(delay_steps_ + 1) * n_total_, 0.0);
   held_.assign(n_total_, 0.0);
   pushed_ = 0;
+  last_step_ = -1;
 }
 
 bool SampledBank::ideal() const {
@@ -39,6 +40,9 @@ bool SampledBank::ideal() const {
 
 void SampledBank::update(std::int64_t step, const double* exact, Rng& rng) {
   const int depth = delay_steps_ + 1;
+  // a second update at the same step (a phase change re-reads the sensors) replaces the latest entry
+  if (step == last_step_ && pushed_ > 0) --pushed_;
+  last_step_ = step;
   // the delay line: before it fills, the oldest entry is the first sample
   const int slot = static_cast<int>(pushed_ % depth);
   for (int j = 0; j < n_total_; ++j) ring_[slot * n_total_ + j] = exact[j];

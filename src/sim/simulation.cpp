@@ -4,7 +4,6 @@
 #include <set>
 
 #include "tentacle/core/diagnostics.hpp"
-#include "tentacle/scenario/validate.hpp"
 
 namespace tentacle {
 
@@ -34,7 +33,6 @@ const char* to_string(RunStatus s) {
 }
 
 Model compile(const ScenarioSpec& spec) {
-  if (Diagnostics diags = validate(spec); !diags.ok()) throw InputError(diags);
   Model m;
   m.spec = spec;
   // one plant layout per distinct lock pattern
@@ -230,6 +228,7 @@ Data make_data(const Model& m) {
   d.tip_bank.configure(m.spec.sensors.tip_curvature.sampling, nc, nc, m.spec.integrator.dt);
   d.buffer.assign(std::max(2 * nc * m.n_sensors, 2 * nc), 0.0);
   begin_phase(m, d, 0);
+  if (d.status == RunStatus::kRunning) sense(m, d);
   return d;
 }
 
@@ -243,11 +242,10 @@ RunStatus step(const Model& m, Data& d) {
     }
     begin_phase(m, d, d.phase + 1);
     if (d.status != RunStatus::kRunning) return d.status;
+    sense(m, d);  // the new phase's sensing domain
   }
   const PhaseModel& ph = m.phases[d.phase];
-  // 2. sense
-  sense(m, d);
-  // 3. control
+  // 2. control, on the readings of the current state (taken at the end of the previous step)
   BoundaryTorque u;
   if (!d.controller) {
     u.schedule = &ph.schedule;
@@ -263,9 +261,10 @@ RunStatus step(const Model& m, Data& d) {
     }
     u.offset = d.tau_cmd;
   }
-  // 4. integrate
+  // 3. integrate, 4. sense the new state
   const PlantStatus ps = step_distributed(m.plant, d.plant, u);
   ++d.step;
+  if (ps == PlantStatus::kOk) sense(m, d);
   if (ps == PlantStatus::kNonFinite)
     fail(d, RunStatus::kNonFinite, "non-finite state or torque at t = " + format_number(d.plant.t) + " s");
   else if (ps == PlantStatus::kDiverged)

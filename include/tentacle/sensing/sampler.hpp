@@ -35,7 +35,7 @@ class SampledBank {
   /// Allocates for n_values value signals and n_rates rate signals; dt is the integrator step.
   void configure(const SamplingSpec& spec, int n_values, int n_rates, double dt);
   /// Pushes the exact signals of step `step` (values then rates, n_values + n_rates doubles) and updates
-  /// the held outputs at sample instants. No allocation.
+  /// the held outputs at sample instants. A repeated step replaces its entry. No allocation.
   void update(std::int64_t step, const double* exact, Rng& rng);
   /// Held outputs (values then rates).
   [[nodiscard]] const std::vector<double>& held() const { return held_; }
@@ -49,6 +49,7 @@ class SampledBank {
   std::vector<double> ring_;  // (delay_steps + 1) x n_total
   std::vector<double> held_;
   std::int64_t pushed_ = 0;
+  std::int64_t last_step_ = -1;
 };
 
 }  // namespace tentacle

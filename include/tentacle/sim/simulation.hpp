@@ -80,6 +80,7 @@ struct PhaseDesign {
   ControllerKind kind = ControllerKind::kNone;
   Theorem1Design t1;
   Theorem2Design t2;
+  Channels alpha{0.0, 0.0};  ///< alpha of the Lyapunov function V recorded along the run (gain certificate)
 };
 
 struct Data {

@@ -1,0 +1,44 @@
+#pragma once
+/// \file monitor.hpp
+/// The quantities recorded along a run (the columns of timeseries.csv) and the node-wise shape of a
+/// snapshot (the rows of shapes.csv), computed from Model and Data without changing them.
+///
+/// Columns (2-D runs omit the q variants of the sensor and controller columns):
+///  t [s], phase (0-based index), tau_theta, tau_q [N m] (applied torque), tip_x, tip_y, tip_z [m] (r(l), (2.2)),
+///  kappa_tip_theta, kappa_tip_q [rad/m] (omega_s(l) of the state, second-order one-sided difference),
+///  theta_tip, q_tip [rad], energy [J] (discrete energy, plant/distributed_plant.hpp);
+///  angle network: wsv_<ch> [rad] and wsv_rate_<ch> [rad/s] (the true weighted state (3.8) of the state),
+///  y<i>_<ch> [rad m], yrate<i>_<ch> [rad m/s] (the delivered readings), what<i>_<ch> [rad] (y_i / int chi^i),
+///  kappa_hat_<ch> [rad/m] (chord curvature of the estimates, spec §4.1);
+///  Theorem 1: wsv_err_<ch> [rad] (omega~^d - omega~), wsv_err_rate_<ch> [rad/s], V [J/m-like] (A2.1) with P (A2.4);
+///  tip sensor: kappa_m_<ch> [rad/m], kappa_m_rate_<ch> (delivered); Theorem 2: kappa_err_<ch> (kappa_d(l) -
+///  kappa_m), kappa_err_rate_<ch>; either theorem: eta_<ch> (3.39) and J_<ch> (A1.2), V.
+/// A column that does not apply in a phase (a Theorem 2 error during a Theorem 1 phase) is absent
+/// (`present` false): written as an empty cell.
+
+#include <string>
+#include <vector>
+
+#include "tentacle/sim/simulation.hpp"
+
+namespace tentacle {
+
+class Monitor {
+ public:
+  explicit Monitor(const Model& m);
+  [[nodiscard]] const std::vector<std::string>& names() const { return names_; }
+  /// Fills one row (names().size() values) and its presence mask. No allocation after construction.
+  void evaluate(const Model& m, const Data& d, std::vector<double>& row, std::vector<char>& present);
+  /// Node-wise shape: s, theta, q, x, y, z, kappa_theta, kappa_q (n_nodes x 8).
+  void shape(const Model& m, const Data& d, Eigen::Matrix<double, Eigen::Dynamic, 8>& out);
+
+ private:
+  std::vector<std::string> names_;
+  int n_sensors_ = 0, n_channels_ = 1;
+  bool network_ = false, tip_ = false, any_t1_ = false, any_t2_ = false;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> r_;
+  Eigen::VectorXd d1_;
+  DistributedData scratch_;  // gravity evaluation for the Jacobian entries
+};
+
+}  // namespace tentacle

@@ -1,0 +1,218 @@
+#include "tentacle/io/run_writer.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <stdexcept>
+
+#include "tentacle/io/scenario_yaml.hpp"
+#include "tentacle/sim/monitor.hpp"
+
+namespace tentacle {
+
+namespace {
+
+using json = nlohmann::json;
+
+// a FILE* with a large buffer, closed on scope exit
+class CsvFile {
+ public:
+  explicit CsvFile(const std::filesystem::path& p) : f_(std::fopen(p.string().c_str(), "wb")) {
+    if (f_ == nullptr) throw std::runtime_error("cannot write " + p.string());
+    std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
+  }
+  ~CsvFile() {
+    if (f_ != nullptr) std::fclose(f_);
+  }
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+  void write(const fmt::memory_buffer& b) { std::fwrite(b.data(), 1, b.size(), f_); }
+  void flush() { std::fflush(f_); }
+
+ private:
+  std::FILE* f_;
+};
+
+json channels_json(const Channels& c, int n) {
+  json j = json::array();
+  for (int i = 0; i < n; ++i) j.push_back(c[i]);
+  return j;
+}
+
+json phase_json(const Model& m, const PhaseModel& ph, const PhaseDesign* des) {
+  const int nc = m.plant.n_channels;
+  json p = {{"name", ph.spec.name}, {"t_start", ph.t_start}, {"t_end", ph.t_end}, {"locked", ph.spec.locked}};
+  const char* kind = "none";
+  if (ph.spec.controller.kind == ControllerKind::kTheorem1) kind = "theorem1";
+  if (ph.spec.controller.kind == ControllerKind::kTheorem2) kind = "theorem2";
+  p["controller"] = kind;
+  p["sensing_begin"] = ph.sensing_begin;
+  if (m.has_network)
+    p["network"] = {{"Lambda", ph.network.Lambda}, {"chi_bar", ph.network.chi_bar}, {"chi_tip", ph.network.chi_tip},
+                    {"G", std::isfinite(ph.network.G) ? json(ph.network.G) : json(nullptr)}};
+  if (des == nullptr) return p;
+  if (des->kind == ControllerKind::kTheorem1) {
+    const auto& t = des->t1;
+    p["design_ok"] = t.ok;
+    if (!t.ok) p["design_message"] = t.message;
+    p["tau_d"] = channels_json(t.gains.tau_d, nc);
+    p["wsv_d"] = channels_json(t.gains.wsv_d, nc);
+    p["wsv_literal"] = channels_json(t.wsv_lit, nc);
+    p["kappa_literal_tip"] = channels_json(t.kappa_lit_tip, nc);
+    p["target_kappa"] = channels_json(t.kappa_target, nc);
+  } else if (des->kind == ControllerKind::kTheorem2) {
+    const auto& t = des->t2;
+    p["design_ok"] = t.ok;
+    p["tau_d"] = channels_json(t.gains.tau_d, nc);
+    p["target_kappa"] = channels_json(t.gains.kappa_d, nc);
+    p["active_length"] = t.active_length;
+  }
+  p["lyapunov_alpha"] = channels_json(des->alpha, nc);
+  return p;
+}
+
+}  // namespace
+
+RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log) {
+  namespace fs = std::filesystem;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Model model = compile(spec);  // throws InputError
+  const fs::path dir(opts.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output directory " + dir.string() + ": " + ec.message());
+  {
+    std::ofstream y(dir / "resolved.yaml", std::ios::binary);
+    if (!y) throw std::runtime_error("cannot write " + (dir / "resolved.yaml").string());
+    y << to_yaml(spec);
+  }
+  Data data = make_data(model);
+  Monitor monitor(model);
+  CsvFile ts(dir / "timeseries.csv"), shapes(dir / "shapes.csv");
+  fmt::memory_buffer buf;
+  // headers
+  for (std::size_t i = 0; i < monitor.names().size(); ++i)
+    fmt::format_to(std::back_inserter(buf), "{}{}", i ? "," : "", monitor.names()[i]);
+  buf.push_back('\n');
+  ts.write(buf);
+  buf.clear();
+  fmt::format_to(std::back_inserter(buf), "t,s,theta,q,x,y,z,kappa_theta,kappa_q\n");
+  shapes.write(buf);
+
+  // sampling and snapshot step indices
+  const double dt = spec.integrator.dt;
+  const long long every = spec.output.sample_every > 0 ? std::max(1LL, std::llround(spec.output.sample_every / dt)) : 1;
+  std::vector<long long> snap_steps;
+  for (double t : spec.output.snapshots) snap_steps.push_back(std::llround(t / dt));
+  if (spec.output.snapshot_every > 0) {
+    const long long k = std::max(1LL, std::llround(spec.output.snapshot_every / dt));
+    for (long long s = 0; s <= model.total_steps; s += k) snap_steps.push_back(s);
+  }
+  std::sort(snap_steps.begin(), snap_steps.end());
+  snap_steps.erase(std::unique(snap_steps.begin(), snap_steps.end()), snap_steps.end());
+  std::size_t next_snap = 0;
+
+  std::vector<double> row;
+  std::vector<char> present;
+  Eigen::Matrix<double, Eigen::Dynamic, 8> shape;
+  auto record = [&](long long k) {
+    if (k % every == 0 || k == model.total_steps) {
+      monitor.evaluate(model, data, row, present);
+      buf.clear();
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        if (i) buf.push_back(',');
+        if (present[i]) fmt::format_to(std::back_inserter(buf), "{}", row[i]);
+      }
+      buf.push_back('\n');
+      ts.write(buf);
+    }
+    while (next_snap < snap_steps.size() && snap_steps[next_snap] <= k) {
+      if (snap_steps[next_snap] == k) {
+        monitor.shape(model, data, shape);
+        buf.clear();
+        for (int i = 0; i < shape.rows(); ++i) {
+          fmt::format_to(std::back_inserter(buf), "{}", data.plant.t);
+          for (int c = 0; c < 8; ++c) fmt::format_to(std::back_inserter(buf), ",{}", shape(i, c));
+          buf.push_back('\n');
+        }
+        shapes.write(buf);
+      }
+      ++next_snap;
+    }
+  };
+
+  record(0);
+  auto last_progress = wall0;
+  bool printed = false;
+  while (data.status == RunStatus::kRunning) {
+    step(model, data);
+    if (data.status == RunStatus::kRunning || data.status == RunStatus::kFinished) record(data.step);
+    if (opts.progress && (data.step & 1023) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - wall0 > std::chrono::seconds(2) && now - last_progress > std::chrono::milliseconds(500)) {
+        log << fmt::format("\rtentacle: t = {:.3f} / {:.3f} s ({:.0f}%)", data.plant.t, model.t_end,
+                           100.0 * data.plant.t / model.t_end)
+            << std::flush;
+        last_progress = now;
+        printed = true;
+      }
+    }
+  }
+  if (printed) log << "\n";
+  ts.flush();
+  shapes.flush();
+
+  RunOutcome out;
+  out.status = data.status;
+  out.t_end = data.plant.t;
+  out.steps = data.step;
+  out.message = data.status == RunStatus::kFinished ? "ran to the end" : data.message;
+  out.exit_code = data.status == RunStatus::kFinished ? 0 : 1;
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  // summary.json
+  const int nc = model.plant.n_channels;
+  monitor.evaluate(model, data, row, present);
+  json final_j;
+  for (std::size_t i = 0; i < row.size(); ++i)
+    if (present[i] && std::isfinite(row[i])) final_j[monitor.names()[i]] = row[i];
+  json phases = json::array();
+  for (std::size_t p = 0; p < model.phases.size(); ++p)
+    phases.push_back(phase_json(model, model.phases[p], p < data.designs.size() ? &data.designs[p] : nullptr));
+  json sensors = json::array();
+  for (double x : spec.sensors.angle_network.positions) sensors.push_back(x);
+  json summary = {
+      {"status", to_string(data.status)},
+      {"message", out.message},
+      {"t_end", out.t_end},
+      {"steps", out.steps},
+      {"wall_seconds", out.wall_seconds},
+      {"final",
+       {{"tip", {row[4], row[5], row[6]}}, {"kappa_tip", channels_json({row[7], row[8]}, 2)}, {"values", final_j}}},
+      {"scenario",
+       {{"name", spec.name},
+        {"description", spec.description},
+        {"dimension", spec.plant.dimension},
+        {"length", spec.plant.length},
+        {"segments", spec.plant.segments},
+        {"sensor_positions", sensors},
+        {"phases", phases}}},
+      {"diagnostics",
+       {{"channels", nc},
+        {"nodes", model.plant.n_nodes},
+        {"dt", dt},
+        {"scheme", spec.integrator.scheme == IntegratorScheme::kArs222 ? "ars222" : "rk4"}}}};
+  if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
+  std::ofstream js(dir / "summary.json", std::ios::binary);
+  if (!js) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
+  js << summary.dump(2) << "\n";
+  return out;
+}
+
+}  // namespace tentacle

@@ -1,0 +1,214 @@
+#include "tentacle/sim/monitor.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "tentacle/kinematics/backbone.hpp"
+
+namespace tentacle {
+
+namespace {
+constexpr const char* kCh[2] = {"theta", "q"};
+}  // namespace
+
+Monitor::Monitor(const Model& m) {
+  n_sensors_ = m.n_sensors;
+  n_channels_ = m.plant.n_channels;
+  network_ = m.has_network;
+  tip_ = m.has_tip;
+  for (const auto& p : m.phases) {
+    any_t1_ |= p.spec.controller.kind == ControllerKind::kTheorem1;
+    any_t2_ |= p.spec.controller.kind == ControllerKind::kTheorem2;
+  }
+  names_ = {"t", "phase", "tau_theta", "tau_q", "tip_x", "tip_y", "tip_z", "kappa_tip_theta", "kappa_tip_q",
+            "theta_tip", "q_tip", "energy"};
+  auto per_ch = [&](const std::string& base) {
+    for (int ch = 0; ch < n_channels_; ++ch) names_.push_back(base + "_" + kCh[ch]);
+  };
+  if (network_) {
+    per_ch("wsv");
+    per_ch("wsv_rate");
+    for (const char* base : {"y", "yrate", "what"})
+      for (int i = 0; i < n_sensors_; ++i) per_ch(base + std::to_string(i));
+    per_ch("kappa_hat");
+  }
+  if (any_t1_) {
+    per_ch("wsv_err");
+    per_ch("wsv_err_rate");
+  }
+  if (tip_) {
+    per_ch("kappa_m");
+    per_ch("kappa_m_rate");
+  }
+  if (any_t2_) {
+    per_ch("kappa_err");
+    per_ch("kappa_err_rate");
+  }
+  if (any_t1_ || any_t2_) {
+    per_ch("eta");
+    per_ch("J");
+    names_.push_back("V");
+  }
+  r_.resize(m.plant.n_nodes, 3);
+  d1_.resize(m.plant.n_nodes);
+  scratch_.w = {Eigen::VectorXd::Zero(m.plant.n_nodes), Eigen::VectorXd::Zero(m.plant.n_nodes)};
+  scratch_.h = scratch_.w;
+}
+
+void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, std::vector<char>& present) {
+  const auto& P = m.plant;
+  const PhaseModel& ph = m.phases[std::max(d.phase, 0)];
+  const PhaseDesign* des = d.designs.empty() ? nullptr : &d.designs.back();
+  const int N = P.n_nodes - 1;
+  row.assign(names_.size(), 0.0);
+  present.assign(names_.size(), 1);
+  std::size_t k = 0;
+  auto put = [&](double v) { row[k++] = v; };
+  auto skip = [&]() { present[k] = 0; row[k++] = 0.0; };
+  const Eigen::VectorXd& wq = d.plant.w[1];  // pi/2 everywhere in a planar run
+  kinematics::backbone(P.s, d.plant.w[0], wq, kinematics::Vec3::Zero(), r_);
+  put(d.plant.t);
+  put(d.phase);
+  put(d.plant.tau[0]);
+  put(d.plant.tau[1]);
+  put(r_(N, 0));
+  put(r_(N, 1));
+  put(r_(N, 2));
+  for (int ch = 0; ch < 2; ++ch) {
+    const auto& w = d.plant.w[ch];
+    put((3.0 * w(N) - 4.0 * w(N - 1) + w(N - 2)) / (2.0 * P.ds));
+  }
+  put(d.plant.w[0](N));
+  put(d.plant.w[1](N));
+  put(energy(P, d.plant, d.plant.tau));
+  // angle network
+  Channels wsv{0, 0}, wsv_rate{0, 0}, kappa_hat{0, 0};
+  if (network_) {
+    for (int ch = 0; ch < n_channels_; ++ch) {
+      wsv[ch] = ph.network.wsv.dot(d.plant.w[ch]);
+      wsv_rate[ch] = ph.network.wsv.dot(d.plant.v[ch]);
+    }
+    for (int ch = 0; ch < n_channels_; ++ch) put(wsv[ch]);
+    for (int ch = 0; ch < n_channels_; ++ch) put(wsv_rate[ch]);
+    for (int i = 0; i < n_sensors_; ++i)
+      for (int ch = 0; ch < n_channels_; ++ch) put(d.readings.y[ch](i));
+    for (int i = 0; i < n_sensors_; ++i)
+      for (int ch = 0; ch < n_channels_; ++ch) put(d.readings.y_rate[ch](i));
+    int first = -1, last = -1;
+    for (int i = 0; i < n_sensors_; ++i) {
+      const double ci = ph.network.chi_int[i];
+      if (ci > 0) {
+        if (first < 0) first = i;
+        last = i;
+      }
+      for (int ch = 0; ch < n_channels_; ++ch) ci > 0 ? put(d.readings.y[ch](i) / ci) : skip();
+    }
+    for (int ch = 0; ch < n_channels_; ++ch) {
+      if (first >= 0 && last > first) {
+        const double a = d.readings.y[ch](first) / ph.network.chi_int[first];
+        const double b = d.readings.y[ch](last) / ph.network.chi_int[last];
+        kappa_hat[ch] = (b - a) / (ph.network.positions[last] - ph.network.positions[first]);
+        put(kappa_hat[ch]);
+      } else {
+        skip();
+      }
+    }
+  }
+  const bool t1 = des && des->kind == ControllerKind::kTheorem1 && des->t1.ok;
+  const bool t2 = des && des->kind == ControllerKind::kTheorem2 && des->t2.ok;
+  Channels x{0, 0}, xd{0, 0};  // Lyapunov coordinates per channel
+  if (any_t1_)
+    for (int part = 0; part < 2; ++part)
+      for (int ch = 0; ch < n_channels_; ++ch) {
+        if (!t1) {
+          skip();
+          continue;
+        }
+        x[ch] = des->t1.gains.wsv_d[ch] - wsv[ch];
+        xd[ch] = -wsv_rate[ch];
+        put(part == 0 ? x[ch] : xd[ch]);
+      }
+  if (tip_) {
+    for (int ch = 0; ch < n_channels_; ++ch) put(d.readings.kappa_m[ch]);
+    for (int ch = 0; ch < n_channels_; ++ch) put(d.readings.kappa_m_rate[ch]);
+  }
+  if (any_t2_)
+    for (int part = 0; part < 2; ++part)
+      for (int ch = 0; ch < n_channels_; ++ch) {
+        if (!t2) {
+          skip();
+          continue;
+        }
+        const double e = des->t2.gains.kappa_d[ch] - d.readings.kappa_m[ch];
+        if (part == 0) x[ch] = e, put(e);
+        else xd[ch] = -d.readings.kappa_m_rate[ch], put(xd[ch]);
+      }
+  if (any_t1_ || any_t2_) {
+    // eta (3.39) and the diagonal shape Jacobian (A1.2), d h~ / d omega~ by a uniform shift
+    const PlantLayout& lay = P.layouts[d.plant.layout];
+    const double la = lay.all_locked ? 0.0 : P.spec.length - (lay.neumann_left ? 0.0 : P.s(lay.first_free - 1));
+    Channels dh{0, 0};
+    if (P.spec.gravity != GravityModel::kOff && (t1 || t2)) {
+      const double delta = 1e-6;
+      scratch_.w = d.plant.w;
+      compute_gravity(P, scratch_);
+      Channels h0{0, 0};
+      for (int ch = 0; ch < n_channels_; ++ch) h0[ch] = t1 ? ph.network.wsv.dot(scratch_.h[ch]) : scratch_.h[ch].mean();
+      for (int ch = 0; ch < n_channels_; ++ch) {
+        scratch_.w = d.plant.w;
+        scratch_.w[ch].array() += delta;
+        compute_gravity(P, scratch_);
+        const double h1 = t1 ? ph.network.wsv.dot(scratch_.h[ch]) : scratch_.h[ch].mean();
+        dh[ch] = (h1 - h0[ch]) / delta;
+      }
+    }
+    for (int part = 0; part < 2; ++part)
+      for (int ch = 0; ch < n_channels_; ++ch) {
+        if (!t1 && !t2) {
+          skip();
+          continue;
+        }
+        const double err = t1 ? kappa_hat[ch] - des->t1.kappa_target[ch]
+                              : d.readings.kappa_m[ch] - des->t2.gains.kappa_d[ch];
+        if (part == 0) put(0.5 * err * err);
+        else put(-err * la / P.params[ch].EI * (P.sigma_c * P.params[ch].c + dh[ch]));
+      }
+    if (t1 || t2) {
+      double V = 0.0;
+      for (int ch = 0; ch < n_channels_; ++ch) {
+        const auto& cp = P.params[ch];
+        const double a = des->alpha[ch];
+        if (t1) {  // (A2.1) with P (A2.4): 1/2 I x'^2 + a I x x' + 1/2 S x^2
+          const double S = cp.EI * ph.network.Lambda - P.sigma_c * cp.c;
+          V += 0.5 * cp.I_rho * xd[ch] * xd[ch] + a * cp.I_rho * x[ch] * xd[ch] + 0.5 * S * x[ch] * x[ch];
+        } else {  // spec §7.4 on e = Delta kappa / l_a: P = [[m, a m], [a m, k_c]]
+          const double mm = 0.5 * la * la * cp.I_rho, kc = des->t2.gains.K1[ch] - 0.5 * P.sigma_c * la * la * cp.c;
+          const double e = x[ch] / la, ed = xd[ch] / la;
+          V += 0.5 * (mm * ed * ed + 2.0 * a * mm * e * ed + kc * e * e);
+        }
+      }
+      put(V);
+    } else {
+      skip();
+    }
+  }
+}
+
+void Monitor::shape(const Model& m, const Data& d, Eigen::Matrix<double, Eigen::Dynamic, 8>& out) {
+  const auto& P = m.plant;
+  out.resize(P.n_nodes, 8);
+  kinematics::backbone(P.s, d.plant.w[0], d.plant.w[1], kinematics::Vec3::Zero(), r_);
+  out.col(0) = P.s;
+  out.col(1) = d.plant.w[0];
+  out.col(2) = d.plant.w[1];
+  out.col(3) = r_.col(0);
+  out.col(4) = r_.col(1);
+  out.col(5) = r_.col(2);
+  kinematics::derivative(d.plant.w[0], P.ds, d1_);
+  out.col(6) = d1_;
+  kinematics::derivative(d.plant.w[1], P.ds, d1_);
+  out.col(7) = d1_;
+}
+
+}  // namespace tentacle
