@@ -1,0 +1,47 @@
+#pragma once
+/// \file validate.hpp
+/// The semantic rules of a scenario, all checked at once (plain C++, no YAML).
+///
+/// `validate(spec)` never throws and never stops at the first problem: it returns every broken rule
+/// as `field = value: rule`, the field named as in the scenario file (`plant.theta.EI`,
+/// `phases[1].duration`, `phases[0].controller.k1[0]`), the value in shortest round-trip form
+/// (format_number). An empty result means `compile()` may be called.
+///
+/// Rule groups (spec section in brackets):
+/// - finiteness: every real number anywhere must be finite ("must be finite"); the other rules skip
+///   non-finite values, so each bad number is reported once.
+/// - plant [§1, §3]: length > 0; dimension 2 or 3; c_sign +1 or -1 (sigma_C of §3.1); I_rho, EI > 0;
+///   b, c, rho_b, g, area >= 0; nodes in [8, 100000]; vertebrae >= 1; segments non-empty, > 0,
+///   strictly increasing, the last equal to length (relative 1e-12), each on a grid node
+///   (s_k * nodes / length an integer within 1e-9); kind chain is not available yet (issue 4).
+/// - initial shape: mode >= 1; table s strictly increasing (>= 2 points) covering [0, l], theta the
+///   size of s, q empty or the size of s.
+/// - integrator: dt > 0, max_angle > 0.
+/// - phases: at least one; duration > 0 and an integer multiple of dt (relative 1e-9); locked
+///   indices in 1..K, no repeats, forming a proximal run (1..m), a distal run (m..K) or all K
+///   segments (§3.3); torque step `at` >= 0, ramp end > start.
+/// - output: sample_every >= 0 and, when > 0, a multiple of dt; snapshot_every >= 0; snapshots in
+///   [0, total duration].
+/// - sampling (both sensors): rate_hz >= 0 and, when > 0, the period 1/rate_hz a multiple of dt;
+///   delay >= 0 and a multiple of dt; noise_std, rate_noise_std, quantization >= 0.
+/// - angle network [§4.1]: positions non-empty, in [0, l], strictly increasing; width > 0; when
+///   enabled, some support must reach the tip (|l - xi_i| < width/2), else chi(l) = 0 and law (4.2)
+///   is undefined. Tip curvature [§4.2]: length in [0, l].
+/// - controller, the scenario-level one and each phase's merged one [§6, §7]: k1, k2 >= 0;
+///   rate_hz > 0 (and 1/rate_hz a multiple of dt when timing is sampled); torque_limit,
+///   torque_rate_limit, M >= 0; theorem1 needs the angle network enabled, theorem2 the tip
+///   curvature sensor; timing continuous needs the sensor it uses ideal (rate 0, no delay, noise or
+///   quantisation) and no torque limits; theorem1 targets: vertebrae theta non-empty (q empty or
+///   the same size), table as for the initial shape.
+/// A phase's controller problem that it only inherits (same rule, same value as under
+/// `controller.`) is reported once, under `controller.`.
+
+#include "tentacle/core/diagnostics.hpp"
+#include "tentacle/scenario/scenario_spec.hpp"
+
+namespace tentacle {
+
+/// Every semantic problem of `spec`; empty when it is valid.
+Diagnostics validate(const ScenarioSpec& spec);
+
+}  // namespace tentacle

@@ -1,0 +1,258 @@
+// validate(): the semantic rules of validate.hpp, grouped by section of the scenario file.
+#include "tentacle/scenario/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "checks.hpp"
+#include "tentacle/scenario/enum_names.hpp"
+
+namespace tentacle {
+namespace {
+
+using checks::list_text;
+using checks::multiple_of_dt;
+using checks::non_negative;
+using checks::positive;
+
+// What the rules of one section need to know about the rest of the spec.
+struct Context {
+  const ScenarioSpec& spec;
+  double l;       // plant.length
+  bool l_ok;      // finite and > 0
+  double dt;      // integrator.dt
+  bool dt_ok;
+};
+
+std::string fmt_interval(double a, double b) { return list_text(std::vector<double>{a, b}); }
+
+// A table s -> (theta, q) (initial shape, target shape): s strictly increasing, covering [0, l].
+void check_table(Diagnostics& d, const Context& c, const std::string& prefix, const std::vector<double>& s,
+                 const std::vector<double>& theta, const std::vector<double>& q) {
+  if (s.size() < 2) d.add(prefix + ".s", list_text(s), "must have at least 2 points");
+  const bool inc = checks::increasing(d, prefix + ".s", s);
+  if (inc && s.size() >= 2 && c.l_ok && std::isfinite(s.front()) && std::isfinite(s.back()) &&
+      (s.front() > 1e-12 * c.l || s.back() < c.l * (1 - 1e-12)))
+    d.add(prefix + ".s", list_text(s), "must cover " + fmt_interval(0, c.l) + " (plant.length = " + format_number(c.l) + ")");
+  const std::string n = std::to_string(s.size());
+  if (theta.size() != s.size())
+    d.add(prefix + ".theta", list_text(theta), "must have as many values as " + prefix + ".s (" + n + ")");
+  if (!q.empty() && q.size() != s.size())
+    d.add(prefix + ".q", list_text(q), "must be empty or have as many values as " + prefix + ".s (" + n + ")");
+}
+
+void check_channel(Diagnostics& d, const std::string& prefix, const ChannelParams& p) {
+  positive(d, prefix + ".I_rho", p.I_rho);
+  positive(d, prefix + ".EI", p.EI);
+  non_negative(d, prefix + ".b", p.b);
+  non_negative(d, prefix + ".c", p.c);
+}
+
+void check_segments(Diagnostics& d, const Context& c, const PlantSpec& p) {
+  const auto& seg = p.segments;
+  if (seg.empty()) return d.add("plant.segments", "[]", "must list the segment ends s_1 < ... < s_K = plant.length");
+  for (std::size_t k = 0; k < seg.size(); ++k) positive(d, "plant.segments[" + std::to_string(k) + "]", seg[k]);
+  checks::increasing(d, "plant.segments", seg);
+  if (!c.l_ok || !std::isfinite(seg.back())) return;
+  if (std::abs(seg.back() - c.l) > 1e-12 * c.l)
+    d.add("plant.segments", list_text(seg), "the last segment end must equal plant.length = " + format_number(c.l));
+  if (p.nodes < 1) return;
+  for (std::size_t k = 0; k < seg.size(); ++k) {
+    const double r = seg[k] * p.nodes / c.l;
+    if (std::isfinite(r) && std::abs(r - std::round(r)) > 1e-9 * std::max(1.0, std::abs(r)))
+      d.add("plant.segments[" + std::to_string(k) + "]", format_number(seg[k]),
+            "must lie on a grid node (s * nodes / length = " + format_number(r) + " is not an integer)");
+  }
+}
+
+void check_plant(Diagnostics& d, const Context& c) {
+  const PlantSpec& p = c.spec.plant;
+  if (p.kind == PlantKind::kChain) d.add("plant.kind", "chain", "the vertebra-chain plant is not available yet");
+  positive(d, "plant.length", p.length);
+  if (p.dimension != 2 && p.dimension != 3) d.add("plant.dimension", std::to_string(p.dimension), "must be 2 or 3");
+  if (p.c_sign != 1 && p.c_sign != -1) d.add("plant.c_sign", std::to_string(p.c_sign), "must be +1 or -1");
+  check_channel(d, "plant.theta", p.theta);
+  check_channel(d, "plant.q", p.q);
+  non_negative(d, "plant.rho_b", p.rho_b);
+  non_negative(d, "plant.g", p.g);
+  non_negative(d, "plant.area", p.area);
+  if (p.nodes < 8 || p.nodes > 100000) d.add("plant.nodes", std::to_string(p.nodes), "must be in [8, 100000]");
+  if (p.vertebrae < 1) d.add("plant.vertebrae", std::to_string(p.vertebrae), "must be >= 1");
+  if (p.chain.links < 1) d.add("plant.chain.links", std::to_string(p.chain.links), "must be >= 1");
+  check_segments(d, c, p);
+  const InitialShapeSpec& ini = p.initial;
+  if (ini.kind == InitialShapeSpec::Kind::kMode && ini.mode < 1)
+    d.add("plant.initial.mode", std::to_string(ini.mode), "must be >= 1");
+  if (ini.kind == InitialShapeSpec::Kind::kTable) check_table(d, c, "plant.initial", ini.s, ini.theta, ini.q);
+}
+
+void check_sampling(Diagnostics& d, const Context& c, const std::string& prefix, const SamplingSpec& s) {
+  if (non_negative(d, prefix + ".rate_hz", s.rate_hz) && s.rate_hz > 0 && c.dt_ok) {
+    const double period = 1.0 / s.rate_hz;
+    if (!checks::is_multiple(period, c.dt, 1))
+      d.add(prefix + ".rate_hz", format_number(s.rate_hz),
+            "the sample period 1/rate_hz = " + format_number(period) +
+                " s must be a positive integer multiple of integrator.dt = " + format_number(c.dt));
+  }
+  if (non_negative(d, prefix + ".delay", s.delay)) multiple_of_dt(d, prefix + ".delay", s.delay, c.dt, c.dt_ok, 0);
+  non_negative(d, prefix + ".noise_std", s.noise_std);
+  non_negative(d, prefix + ".rate_noise_std", s.rate_noise_std);
+  non_negative(d, prefix + ".quantization", s.quantization);
+}
+
+void check_sensors(Diagnostics& d, const Context& c) {
+  const AngleNetworkSpec& a = c.spec.sensors.angle_network;
+  const std::string an = "sensors.angle_network";
+  const auto& xi = a.positions;
+  if (xi.empty()) d.add(an + ".positions", "[]", "must list at least one sensor position");
+  for (std::size_t i = 0; i < xi.size() && c.l_ok; ++i)
+    if (std::isfinite(xi[i]) && (xi[i] < 0 || xi[i] > c.l))
+      d.add(an + ".positions[" + std::to_string(i) + "]", format_number(xi[i]),
+            "must be in " + fmt_interval(0, c.l) + " (plant.length)");
+  checks::increasing(d, an + ".positions", xi);
+  const bool w_ok = positive(d, an + ".width", a.width);
+  // (4.2) divides by chi(l): some cosine support |s - xi_i| < w/2 must contain the tip (spec §4.1).
+  const bool finite = std::all_of(xi.begin(), xi.end(), [](double x) { return std::isfinite(x); });
+  const bool reaches = std::any_of(xi.begin(), xi.end(), [&](double x) { return std::abs(c.l - x) < a.width / 2; });
+  if (a.enabled && w_ok && c.l_ok && finite && !xi.empty() && !reaches)
+    d.add(an + ".positions", list_text(xi),
+          "no sensor weight reaches the tip s = l (chi(l) = 0), law (4.2) is undefined");
+  check_sampling(d, c, an + ".sampling", a.sampling);
+
+  const TipCurvatureSpec& t = c.spec.sensors.tip_curvature;
+  if (std::isfinite(t.length) && c.l_ok && (t.length < 0 || t.length > c.l))
+    d.add("sensors.tip_curvature.length", format_number(t.length),
+          "must be in " + fmt_interval(0, c.l) + " (0 = one vertebra, plant.length / plant.vertebrae)");
+  check_sampling(d, c, "sensors.tip_curvature.sampling", t.sampling);
+}
+
+// timing continuous: the sensor the law reads must be exact and undelayed (spec §6).
+void check_ideal(Diagnostics& d, const std::string& field, const std::string& sensor, const SamplingSpec& s) {
+  const std::pair<const char*, double> items[] = {{"rate_hz", s.rate_hz}, {"delay", s.delay}, {"noise_std", s.noise_std},
+                                                   {"rate_noise_std", s.rate_noise_std}, {"quantization", s.quantization}};
+  for (const auto& [name, v] : items)
+    if (v != 0)
+      d.add(field, "continuous",
+            "needs an ideal sensor, but " + sensor + ".sampling." + name + " = " + format_number(v) +
+                " (must be 0; use timing sampled)");
+}
+
+void check_controller(Diagnostics& d, const Context& c, const std::string& prefix, const ControllerSpec& k) {
+  for (std::size_t i = 0; i < 2; ++i) {
+    non_negative(d, prefix + ".k1[" + std::to_string(i) + "]", k.k1[i]);
+    non_negative(d, prefix + ".k2[" + std::to_string(i) + "]", k.k2[i]);
+  }
+  if (positive(d, prefix + ".rate_hz", k.rate_hz) && k.timing == ControlTiming::kSampled && c.dt_ok) {
+    const double period = 1.0 / k.rate_hz;
+    if (!checks::is_multiple(period, c.dt, 1))
+      d.add(prefix + ".rate_hz", format_number(k.rate_hz),
+            "the control period 1/rate_hz = " + format_number(period) +
+                " s must be a positive integer multiple of integrator.dt = " + format_number(c.dt));
+  }
+  non_negative(d, prefix + ".torque_limit", k.torque_limit);
+  non_negative(d, prefix + ".torque_rate_limit", k.torque_rate_limit);
+  non_negative(d, prefix + ".M", k.M);
+
+  const SensorsSpec& sensors = c.spec.sensors;
+  const bool t1 = k.kind == ControllerKind::kTheorem1, t2 = k.kind == ControllerKind::kTheorem2;
+  if (t1 && !sensors.angle_network.enabled)
+    d.add(prefix + ".kind", "theorem1", "needs sensors.angle_network.enabled = true (law (4.2) reads the network)");
+  if (t2 && !sensors.tip_curvature.enabled)
+    d.add(prefix + ".kind", "theorem2", "needs sensors.tip_curvature.enabled = true (law (4.5) reads the tip curvature)");
+  if (k.timing == ControlTiming::kContinuous && (t1 || t2)) {
+    if (t1) check_ideal(d, prefix + ".timing", "sensors.angle_network", sensors.angle_network.sampling);
+    if (t2) check_ideal(d, prefix + ".timing", "sensors.tip_curvature", sensors.tip_curvature.sampling);
+    if (k.torque_limit != 0 || k.torque_rate_limit != 0)
+      d.add(prefix + ".timing", "continuous",
+            "needs torque_limit = 0 and torque_rate_limit = 0 (torque limits need timing sampled)");
+  }
+  if (!t1) return;
+  const TargetShapeSpec& tg = k.target;
+  if (tg.kind == TargetShapeSpec::Kind::kVertebrae) {
+    if (tg.theta.empty()) d.add(prefix + ".target.theta", "[]", "must list theta_i^d, i = 1..n (target kind vertebrae)");
+    if (!tg.q.empty() && tg.q.size() != tg.theta.size())
+      d.add(prefix + ".target.q", list_text(tg.q),
+            "must be empty or have as many values as " + prefix + ".target.theta (" + std::to_string(tg.theta.size()) + ")");
+  }
+  if (tg.kind == TargetShapeSpec::Kind::kTable) check_table(d, c, prefix + ".target", tg.s, tg.theta, tg.q);
+}
+
+// Locked segments (spec §3.3): valid indices, no repeats, and a proximal run, a distal run or all.
+void check_locked(Diagnostics& d, const std::string& prefix, const std::vector<int>& locked, int K) {
+  bool ok = true;
+  for (std::size_t j = 0; j < locked.size(); ++j)
+    if (locked[j] < 1 || locked[j] > K) {
+      d.add(prefix + "[" + std::to_string(j) + "]", std::to_string(locked[j]),
+            "must be a segment index in 1.." + std::to_string(K));
+      ok = false;
+    }
+  const std::set<int> set(locked.begin(), locked.end());
+  if (set.size() != locked.size()) {
+    d.add(prefix, list_text(locked), "must not repeat a segment");
+    ok = false;
+  }
+  if (!ok || set.empty()) return;
+  const int m = static_cast<int>(set.size());
+  const bool proximal = *set.rbegin() == m;      // {1..m}
+  const bool distal = *set.begin() == K - m + 1;  // {K-m+1..K}
+  if (!proximal && !distal)
+    d.add(prefix, list_text(locked),
+          "the locked segments must be the first ones (proximal, e.g. [1]), the last ones (distal, e.g. [" +
+              std::to_string(K) + "]) or all " + std::to_string(K) + "; a free segment between locked ones, or a "
+              "locked one between free ones, cannot be driven from the tip");
+}
+
+void check_torque(Diagnostics& d, const std::string& prefix, const TorqueScheduleSpec& t) {
+  using K = TorqueScheduleSpec::Kind;
+  if (t.kind == K::kStep) non_negative(d, prefix + ".at", t.at);
+  if (t.kind == K::kRamp && std::isfinite(t.start) && std::isfinite(t.end) && !(t.end > t.start))
+    d.add(prefix + ".end", format_number(t.end), "must be > " + prefix + ".start = " + format_number(t.start));
+}
+
+void check_phases(Diagnostics& d, const Context& c) {
+  const auto& phases = c.spec.phases;
+  if (phases.empty()) d.add("phases", "[]", "must list at least one phase");
+  const int K = static_cast<int>(c.spec.plant.segments.size());
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const std::string p = "phases[" + std::to_string(i) + "]";
+    const PhaseSpec& ph = phases[i];
+    if (positive(d, p + ".duration", ph.duration)) multiple_of_dt(d, p + ".duration", ph.duration, c.dt, c.dt_ok, 1);
+    check_locked(d, p + ".locked", ph.locked, K);
+    check_torque(d, p + ".torque", ph.torque);
+    check_controller(d, c, p + ".controller", ph.controller);
+  }
+}
+
+void check_output(Diagnostics& d, const Context& c) {
+  const OutputSpec& o = c.spec.output;
+  if (non_negative(d, "output.sample_every", o.sample_every) && o.sample_every > 0)
+    multiple_of_dt(d, "output.sample_every", o.sample_every, c.dt, c.dt_ok, 1);
+  non_negative(d, "output.snapshot_every", o.snapshot_every);
+  double total = 0.0;
+  for (const auto& ph : c.spec.phases) total += ph.duration;
+  if (!std::isfinite(total)) return;
+  for (std::size_t j = 0; j < o.snapshots.size(); ++j)
+    if (std::isfinite(o.snapshots[j]) && (o.snapshots[j] < 0 || o.snapshots[j] > total))
+      d.add("output.snapshots[" + std::to_string(j) + "]", format_number(o.snapshots[j]),
+            "must be in " + fmt_interval(0, total) + " (the total duration of the phases, s)");
+}
+
+}  // namespace
+
+Diagnostics validate(const ScenarioSpec& spec) {
+  Diagnostics d;
+  checks::finite_sweep(d, spec);
+  const Context c{spec, spec.plant.length, std::isfinite(spec.plant.length) && spec.plant.length > 0,
+                  spec.integrator.dt, std::isfinite(spec.integrator.dt) && spec.integrator.dt > 0};
+  check_plant(d, c);
+  positive(d, "integrator.dt", spec.integrator.dt);
+  positive(d, "integrator.max_angle", spec.integrator.max_angle);
+  check_sensors(d, c);
+  check_controller(d, c, "controller", spec.controller);
+  check_phases(d, c);
+  check_output(d, c);
+  return checks::drop_inherited(d);
+}
+
+}  // namespace tentacle
