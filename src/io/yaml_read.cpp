@@ -103,9 +103,9 @@ bool read_leaf(const YAML::Node& n, const std::string& path, std::vector<T>& x, 
 
 // Channels: [theta, q], or one number for both.
 bool read_leaf(const YAML::Node& n, const std::string& path, Channels& x, Diagnostics& d) {
-  if (n.IsScalar()) {
+  if (n.IsScalar() && parse_double(n.Scalar())) {
     double v = 0.0;
-    if (!read_leaf(n, path, v, d)) return false;
+    if (!read_leaf(n, path, v, d)) return false;  // non-finite
     x = {v, v};
     return true;
   }
