@@ -127,7 +127,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
       buf.clear();
       for (std::size_t i = 0; i < row.size(); ++i) {
         if (i) buf.push_back(',');
-        if (present[i]) fmt::format_to(std::back_inserter(buf), "{}", row[i]);
+        if (present[i]) fmt::format_to(std::back_inserter(buf), "{}", row[i] + 0.0);  // + 0.0: no "-0"
       }
       buf.push_back('\n');
       ts.write(buf);

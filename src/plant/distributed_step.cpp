@@ -22,12 +22,30 @@ void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Ei
     hq.setZero();
     return;
   }
+  if (planar) {  // q = pi/2: only cos(theta) is needed
+    if (p.gravity == GravityModel::kPaper) {
+      const double k = p.rho_b * p.g * p.area, half = 0.5 * m.ds;
+      double acc = 0.0, prev = std::cos(wt(0));
+      ht(0) = 0.0;
+      for (int i = 1; i < n; ++i) {
+        const double f = std::cos(wt(i));
+        acc += half * (prev + f);
+        prev = f;
+        ht(i) = k * acc;
+      }
+    } else {
+      const double k = p.rho_b * p.g;
+      for (int i = 0; i < n; ++i) ht(i) = -k * (p.length - m.s(i)) * std::cos(wt(i));
+    }
+    hq.setZero();
+    return;
+  }
   if (p.gravity == GravityModel::kPaper) {
     const double k = p.rho_b * p.g * p.area;
     double acc_t = 0.0, acc_q = 0.0, prev_t = 0.0, prev_q = 0.0;
     for (int i = 0; i < n; ++i) {
-      const double th = wt(i), q = planar ? kRest : wq(i);
-      const double ft = std::cos(th) * std::sin(q), fq = std::sin(th) * std::cos(q);
+      const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
+      const double ft = ct * sq, fq = st * cq;
       if (i > 0) {
         acc_t += 0.5 * m.ds * (prev_t + ft);
         acc_q += 0.5 * m.ds * (prev_q + fq);
@@ -35,16 +53,16 @@ void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Ei
       prev_t = ft;
       prev_q = fq;
       ht(i) = k * acc_t;
-      hq(i) = planar ? 0.0 : k * acc_q;
+      hq(i) = k * acc_q;
     }
     return;
   }
   const double k = p.rho_b * p.g;
   for (int i = 0; i < n; ++i) {
-    const double th = wt(i), q = planar ? kRest : wq(i);
+    const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
     const double arm = p.length - m.s(i);
-    ht(i) = -k * arm * std::cos(th) * std::sin(q);
-    hq(i) = planar ? 0.0 : -k * arm * std::sin(th) * std::cos(q);
+    ht(i) = -k * arm * ct * sq;
+    hq(i) = -k * arm * st * cq;
   }
 }
 
@@ -64,30 +82,35 @@ double linear_row(const ChannelOperator& op, const PlantLayout& lay, const Eigen
   return r;
 }
 
-// Implicit stage of ARS222 for one channel: W = Rw + gd V, V = Rv + gd f_I(W, V), on the free nodes.
-// Inputs d.rw / d.rv (all nodes; frozen nodes hold w and 0), output d.wk / d.vk. False if singular.
-bool implicit_stage(const DistributedModel& m, DistributedData& d, int ch, double ts, const BoundaryTorque& u) {
+// Implicit stage of ARS222 for one channel, on the free nodes:
+//   W = Rw + gd V,  V = Rv + gd (A W - beta V + source + left coupling + tip_gain e tau(W, V)).
+// rw: Rw over all nodes (frozen nodes hold their angles); rv: Rv on the free nodes, replaced by V;
+// W is written to the free part of wout. Returns false when the feedback makes the stage singular.
+bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch, double ts, const BoundaryTorque& u,
+                    const Eigen::VectorXd& rw, Eigen::Ref<Eigen::VectorXd> rv, Eigen::VectorXd& wout) {
   const PlantLayout& lay = m.layouts[d.layout];
   const ChannelOperator& op = m.ops[d.layout][ch];
   const int n = lay.n_free(), f = lay.first_free;
   const double gd = kGamma * m.dt;
-  const Eigen::VectorXd& rw = d.rw[ch];
-  const Eigen::VectorXd& rv = d.rv[ch];
   double tau_known = offset_at(u, ch, ts);
   if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(rw);
-  auto z = d.vk[ch].segment(f, n);
-  for (int k = 0; k < n; ++k) z(k) = rv(f + k) + gd * linear_row(op, lay, rw, k, tau_known);
-  op.stage.solve_in_place(z);
+  // z = Rv + gd (A Rw + constant terms), as whole-segment expressions
+  const auto x = rw.segment(f, n);
+  rv.array() += gd * (op.a_diag.array() * x.array() + op.source);
+  if (n > 1) {
+    rv.tail(n - 1).array() += gd * op.a_lower.tail(n - 1).array() * x.head(n - 1).array();
+    rv.head(n - 1).array() += gd * op.a_upper.head(n - 1).array() * x.tail(n - 1).array();
+  }
+  if (!lay.neumann_left) rv(0) += gd * op.left_coupling * rw(f - 1);
+  rv(n - 1) += gd * op.tip_gain * tau_known;
+  op.stage.solve_in_place(rv);
+  // rank-one feedback correction (Sherman-Morrison)
   if (u.a[ch] != nullptr || u.b[ch] != nullptr) {
     const double denom = 1.0 - d.fb_cu[ch];
     if (denom == 0.0 || !std::isfinite(denom)) return false;
-    const double cz = d.fb_c[ch].head(n).dot(z);
-    z += op.stage_u * (cz / denom);
+    rv += op.stage_u * (d.fb_c[ch].head(n).dot(rv) / denom);
   }
-  d.wk[ch] = rw;
-  d.wk[ch].segment(f, n) += gd * z;
-  for (int i = 0; i < m.n_nodes; ++i)
-    if (i < f || i >= f + n) d.vk[ch](i) = 0.0;
+  wout.segment(f, n) = x + gd * rv;
   return true;
 }
 
@@ -119,37 +142,29 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
   const PlantLayout& lay = m.layouts[d.layout];
   const int nc = m.n_channels, n = lay.n_free(), f = lay.first_free;
   const double dt = m.dt, gd = kGamma * dt;
-  // stage 1: explicit gravity at the start state
-  for (int ch = 0; ch < nc; ++ch) {
-    d.w0[ch] = d.w[ch];
-    d.v0[ch] = d.v[ch];
-  }
-  gravity_into(m, d.w0[0], d.w0[1], d.g1[0], d.g1[1]);
-  // stage 2: Y2 = y_n + dt g f_I(Y2) + dt g f_E(Y1)
+  // stage 1: explicit gravity at the start state y_n = (w, v)
+  gravity_into(m, d.w[0], d.w[1], d.g1[0], d.g1[1]);
+  // stage 2: Y2 = y_n + dt g f_I(Y2) + dt g f_E(Y1); Y2 into (wk, vk)
   for (int ch = 0; ch < nc; ++ch) {
     const double inv = 1.0 / m.params[ch].I_rho;
-    d.rw[ch] = d.w0[ch];
-    d.rv[ch] = d.v0[ch];
-    d.rv[ch].segment(f, n) += (gd * inv) * d.g1[ch].segment(f, n);
-    if (!implicit_stage(m, d, ch, d.t + gd, u)) return PlantStatus::kNonFinite;
-    // I2 = f_I(Y2) on v, recovered from the stage equation
-    d.i2[ch].segment(f, n) = (d.vk[ch].segment(f, n) - d.rv[ch].segment(f, n)) / gd;
-    d.w[ch] = d.wk[ch];  // W2 (temporarily in w for gravity)
-    d.v[ch] = d.vk[ch];
+    auto V2 = d.vk[ch].segment(f, n);
+    V2 = d.v[ch].segment(f, n) + (gd * inv) * d.g1[ch].segment(f, n);
+    d.rv[ch].segment(f, n) = V2;  // Rv of stage 2, for I2 below
+    d.wk[ch] = d.w[ch];
+    if (!implicit_stage(m, d, ch, d.t + gd, u, d.w[ch], V2, d.wk[ch])) return PlantStatus::kNonFinite;
+    // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
+    d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) / gd;
   }
-  gravity_into(m, d.w[0], d.w[1], d.g2[0], d.g2[1]);
+  gravity_into(m, d.wk[0], d.wk[1], d.g2[0], d.g2[1]);
   // stage 3: Y3 = y_n + dt((1-g) f_I(Y2) + g f_I(Y3) + delta f_E(Y1) + (1-delta) f_E(Y2)); y_{n+1} = Y3
   for (int ch = 0; ch < nc; ++ch) {
     const double inv = 1.0 / m.params[ch].I_rho;
-    d.rw[ch] = d.w0[ch];
-    d.rw[ch].segment(f, n) += (dt * (1.0 - kGamma)) * d.v[ch].segment(f, n);
-    d.rv[ch] = d.v0[ch];
-    d.rv[ch].segment(f, n) += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) +
-                                    (kDelta * inv) * d.g1[ch].segment(f, n) +
-                                    ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
-    if (!implicit_stage(m, d, ch, d.t + dt, u)) return PlantStatus::kNonFinite;
-    d.w[ch] = d.wk[ch];
-    d.v[ch] = d.vk[ch];
+    d.rw[ch] = d.w[ch];
+    d.rw[ch].segment(f, n) += (dt * (1.0 - kGamma)) * d.vk[ch].segment(f, n);
+    auto V3 = d.v[ch].segment(f, n);
+    V3 += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) + (kDelta * inv) * d.g1[ch].segment(f, n) +
+                ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
+    if (!implicit_stage(m, d, ch, d.t + dt, u, d.rw[ch], V3, d.w[ch])) return PlantStatus::kNonFinite;
   }
   return finish_step(m, d, u);
 }

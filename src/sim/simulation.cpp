@@ -4,6 +4,7 @@
 #include <set>
 
 #include "tentacle/core/diagnostics.hpp"
+#include "tentacle/scenario/validate.hpp"
 
 namespace tentacle {
 
@@ -33,6 +34,7 @@ const char* to_string(RunStatus s) {
 }
 
 Model compile(const ScenarioSpec& spec) {
+  if (Diagnostics diags = validate(spec); !diags.ok()) throw InputError(diags);
   Model m;
   m.spec = spec;
   // one plant layout per distinct lock pattern
@@ -209,6 +211,25 @@ void apply_limits(const ControllerSpec& c, double period, Data& d) {
   }
 }
 
+// the torque that the first step applies, for the t = 0 record
+Channels initial_torque(const Model& m, Data& d) {
+  Channels tau{0.0, 0.0};
+  const PhaseModel& ph = m.phases[d.phase];
+  for (int ch = 0; ch < m.plant.n_channels; ++ch) {
+    if (!d.controller) {
+      tau[ch] = ph.schedule.eval(ch, 0.0);
+    } else if (d.continuous) {
+      tau[ch] = d.law.offset[ch] + d.fb_a[ch].dot(d.plant.w[ch]) + d.fb_b[ch].dot(d.plant.v[ch]);
+    }
+  }
+  if (d.controller && !d.continuous) {
+    Channels cmd{0.0, 0.0};
+    d.controller->compute(d.readings, cmd);
+    tau = cmd;
+  }
+  return tau;
+}
+
 }  // namespace
 
 Data make_data(const Model& m) {
@@ -228,7 +249,10 @@ Data make_data(const Model& m) {
   d.tip_bank.configure(m.spec.sensors.tip_curvature.sampling, nc, nc, m.spec.integrator.dt);
   d.buffer.assign(std::max(2 * nc * m.n_sensors, 2 * nc), 0.0);
   begin_phase(m, d, 0);
-  if (d.status == RunStatus::kRunning) sense(m, d);
+  if (d.status == RunStatus::kRunning) {
+    sense(m, d);
+    d.plant.tau = initial_torque(m, d);
+  }
   return d;
 }
 
@@ -264,6 +288,7 @@ RunStatus step(const Model& m, Data& d) {
   // 3. integrate, 4. sense the new state
   const PlantStatus ps = step_distributed(m.plant, d.plant, u);
   ++d.step;
+  d.plant.t = static_cast<double>(d.step) * m.spec.integrator.dt;  // no drift from repeated additions
   if (ps == PlantStatus::kOk) sense(m, d);
   if (ps == PlantStatus::kNonFinite)
     fail(d, RunStatus::kNonFinite, "non-finite state or torque at t = " + format_number(d.plant.t) + " s");
