@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Makes every figure of one tentacle run from its run directory alone (no re-run).
+
+    python3 python/tentacle_plot.py RUN_DIR [--format png,svg] [--out FIGDIR] [--max-snapshots N]
+
+Writes FIGDIR/<figure>.<format> (default FIGDIR = RUN_DIR/figures) and FIGDIR/manifest.json, which lists each
+figure with its title and axis labels, every figure skipped with the reason (its columns are absent), and the
+warnings. The run-directory contract is in tentacle_plotting/rundir.py, the figures in tentacle_plotting/arm.py
+and tentacle_plotting/series.py.
+
+Exit codes: 0 figures written; 2 bad command line or missing/invalid run directory (message on stderr);
+3 matplotlib/numpy missing. Needs Debian's python3-matplotlib and python3-numpy (scripts/install-deps.sh).
+When the interpreter running this script lacks them (e.g. a pyenv python3 earlier on PATH), the script re-runs
+itself once with the system interpreter /usr/bin/python3.
+"""
+
+import argparse
+import os
+import sys
+
+_SYSTEM_PYTHON = "/usr/bin/python3"
+_REEXEC_FLAG = "TENTACLE_PLOT_REEXEC"
+
+
+def _import_or_reexec():
+    try:
+        import matplotlib  # noqa: F401
+        import numpy  # noqa: F401
+        return
+    except ImportError as e:
+        missing = e.name
+    here = os.path.realpath(sys.executable or "")
+    if (not os.environ.get(_REEXEC_FLAG) and os.path.exists(_SYSTEM_PYTHON)
+            and os.path.realpath(_SYSTEM_PYTHON) != here):
+        os.environ[_REEXEC_FLAG] = "1"
+        os.execv(_SYSTEM_PYTHON, [_SYSTEM_PYTHON, os.path.abspath(__file__)] + sys.argv[1:])
+    sys.stderr.write(f"tentacle_plot: python module {missing} is missing; install Debian's python3-matplotlib "
+                     "and python3-numpy (scripts/install-deps.sh)\n")
+    sys.exit(3)
+
+
+def _parse(argv):
+    p = argparse.ArgumentParser(prog="tentacle_plot", description=__doc__.split("\n\n")[0])
+    p.add_argument("run_dir", metavar="RUN_DIR", help="run directory written by the tentacle CLI")
+    p.add_argument("--format", default="png,svg", help="comma-separated list of png, svg, pdf (default png,svg)")
+    p.add_argument("--out", metavar="FIGDIR", help="output directory (default RUN_DIR/figures)")
+    p.add_argument("--max-snapshots", type=int, default=12, metavar="N",
+                   help="at most N snapshots per arm figure, evenly spread, first and last kept (default 12)")
+    args = p.parse_args(argv)
+    from tentacle_plotting.style import FORMATS
+    fmts = [f.strip().lower() for f in args.format.split(",") if f.strip()]
+    bad = [f for f in fmts if f not in FORMATS]
+    if not fmts or bad:
+        p.error(f"--format = {args.format}: each entry must be one of {', '.join(FORMATS)}")
+    if args.max_snapshots < 1:
+        p.error(f"--max-snapshots = {args.max_snapshots}: must be >= 1")
+    args.formats = list(dict.fromkeys(fmts))
+    return args
+
+
+def main(argv=None):
+    _import_or_reexec()
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    args = _parse(sys.argv[1:] if argv is None else argv)
+    from tentacle_plotting import arm, series, style
+    from tentacle_plotting.rundir import RunDirError, load_run
+    try:
+        run = load_run(args.run_dir)
+    except RunDirError as e:
+        sys.stderr.write(f"tentacle_plot: invalid run directory: {e}\n")
+        return 2
+    outdir = args.out or os.path.join(args.run_dir, "figures")
+    try:
+        os.makedirs(outdir, exist_ok=True)
+    except OSError as e:
+        sys.stderr.write(f"tentacle_plot: --out = {outdir}: cannot create directory: {e.strerror}\n")
+        return 2
+    for w in run.warnings:
+        sys.stderr.write(f"tentacle_plot: warning: {w}\n")
+    style.configure()
+    writer = style.FigureWriter(outdir, args.formats)
+    arm.plot_arm(run, writer, args.max_snapshots)
+    series.plot_all(run, writer)
+    writer.write_manifest(run)
+    print(f"tentacle_plot: {len(writer.figures)} figures in {outdir}: "
+          + ", ".join(f["name"] for f in writer.figures))
+    for s in writer.skipped:
+        print(f"tentacle_plot: skipped {s['name']}: {s['reason']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
