@@ -122,7 +122,7 @@ def _draw_curves(ax, run, snaps, norm, cmap, phase):
         sp = np.array([[np.interp(xi, last.cols["s"], row) for row in _points(last, dim)]
                        for xi in run.sensor_positions]).T
         ax.plot(*sp, ls="none", marker="x", ms=7, mew=1.5, color="tab:red", zorder=5,
-                label="angle sensors ξ_i (last snapshot)")
+                label=r"angle sensors $\xi_i$ (last snapshot)")
     base = _points(snaps[0], dim)[:, 0]
     ax.plot(*base.reshape(-1, 1), ls="none", marker="^", ms=10, color="black", zorder=6, label="base")
     return np.hstack(pts_all)
@@ -149,7 +149,9 @@ def _cylinder(ax, run, pts):
     ring = centre[:, None, None] + r * (np.cos(phi)[None, :, None] * u[:, None, None]
                                         + np.sin(phi)[None, :, None] * v[:, None, None])
     surf = ring + axis[:, None, None] * h[None, None, :]
-    ax.plot_surface(surf[0], surf[1], surf[2], color="tab:blue", alpha=0.12, lw=0, shade=False, zorder=0)
+    ax.plot_surface(surf[0], surf[1], surf[2], color="tab:blue", alpha=0.18, lw=0, shade=False, zorder=0)
+    for j in range(2):
+        ax.plot(*surf[:, :, j], color="tab:blue", lw=0.7, alpha=0.6)
     ends = centre[:, None] + np.outer(axis, h)
     ax.plot(*ends, ls="--", lw=0.8, color="tab:blue", label=f"cylinder r = {r:g} m (axis dashed)")
     return surf.reshape(3, -1)
@@ -176,19 +178,25 @@ def _figure(run, writer, name, snaps, t0, t1, phase):
         ax.set_xlabel("x [m]")
         ax.set_ylabel("z [m]")
     else:
-        fig = plt.figure(figsize=(8, 7), layout="constrained")
-        ax = fig.add_subplot(projection="3d")
-        _tip_path(ax, run, t0, t1)
-        pts = _draw_curves(ax, run, snaps, norm, cmap, phase)
-        if run.cylinder_radius:
-            pts = np.hstack([pts, _cylinder(ax, run, pts)])
-        _equal_3d(ax, pts)
-        ax.view_init(elev=18, azim=-55)
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.set_zlabel("z [m]")
+        # Left: every snapshot; right: the last snapshot alone, zoomed (the coil of Fig. 10 is ~0.2 m wide).
+        fig = plt.figure(figsize=(13, 6.6), layout="constrained")
+        axes = [fig.add_subplot(1, 2, k + 1, projection="3d") for k in range(2)]
+        for k, (a, shown) in enumerate(zip(axes, (snaps, snaps[-1:]))):
+            if k == 0:
+                _tip_path(a, run, t0, t1)
+            pts = _draw_curves(a, run, shown, norm, cmap, phase)
+            if run.cylinder_radius:
+                pts = np.hstack([pts, _cylinder(a, run, pts)])
+            _equal_3d(a, pts)
+            a.view_init(elev=18, azim=-55)
+            a.set_xlabel("x [m]")
+            a.set_ylabel("y [m]")
+            a.set_zlabel("z [m]")
+        axes[0].set_title(f"{len(snaps)} snapshots")
+        axes[1].set_title(f"last snapshot, t = {snaps[-1].t:g} s (zoom)")
+        ax = axes
     fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, shrink=0.8, label="snapshot time t [s]")
-    ax.legend(loc="best", framealpha=0.85)
+    (ax[0] if isinstance(ax, list) else ax).legend(loc="best", framealpha=0.85)
     what = "arm snapshots" + (f", {phase.label} of {len(run.phases)}" if phase is not None else "")
     if phase is not None and phase.locked:
         what += ", segment " + ", ".join(str(k) for k in phase.locked) + " locked"

@@ -247,7 +247,7 @@ def load_run(path):
     sensors = _number_list(problems, "scenario.sensor_positions", scenario.get("sensor_positions"))
     radius = _number(problems, "scenario.cylinder_radius", scenario.get("cylinder_radius"), positive=True)
     snapshots = _snapshots(os.path.join(path, "shapes.csv"), problems)
-    phases = _phases(problems, scenario, ts) if not problems else []
+    phases = _phases(problems, scenario, ts) if "t" in ts and len(ts["t"]) else []
     if problems:
         raise RunDirError(f"run directory = {path}:\n  " + "\n  ".join(problems))
     warnings = []

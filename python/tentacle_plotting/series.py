@@ -12,6 +12,8 @@ Columns (units) and figures:
   y<i>_<ch> (rad m), what<i>_<ch> (rad): angle-sensor readings and estimates (spec §4.1)  -> sensors
   kappa_m_<ch>, kappa_tip_<ch> (rad/m) with the Theorem 2 phase targets dashed (spec §4.2)  -> tip_curvature
   film<k>_kappa (rad/m), film<k>_counts (ADC counts): chain thick-film sensors (Figs. 15-16)  -> film_sensors
+      film<k> sits on the upper element of segment k+1 (spec §8); each Theorem 2 phase target is drawn on it
+      except in phases that lock that segment.
   tau_<ch> (N m): boundary torque  -> torque
   V (N rad^2, the Theorem 1 Lyapunov function of spec §7.1), eta_<ch> (rad^2/m^2, (3.39))  -> lyapunov
 """
@@ -57,11 +59,12 @@ def _phases_for(run, controller):
     return [p for p in run.phases if p.controller == controller]
 
 
-def _targets(ax, run, ch, label):
-    """Dashed target kappa_d per Theorem 2 phase (target_kappa[channel])."""
+def _targets(ax, run, ch, label, segment=None):
+    """Dashed target kappa_d per Theorem 2 phase (target_kappa[channel]); with a (1-based) segment, not in the
+    phases that lock it (a locked segment does not track the target)."""
     done = False
     for ph in _phases_for(run, "theorem2"):
-        if len(ph.target_kappa) > CH_INDEX[ch]:
+        if len(ph.target_kappa) > CH_INDEX[ch] and segment not in ph.locked:
             ax.plot([ph.t_start, ph.t_end], [ph.target_kappa[CH_INDEX[ch]]] * 2, ls="--", color="black",
                     lw=1.2, label=None if done else label, zorder=3)
             done = True
@@ -137,12 +140,12 @@ def plot_sensors(run, writer):
         for c, ch in enumerate(chans):
             ax = axes[r][c]
             for i in _indexed(run, rf"{p}(\d+)_{ch}"):
-                xi = f"ξ_{i} = {run.sensor_positions[i]:g} m" if i < len(run.sensor_positions) else f"sensor {i}"
+                xi = f"$\\xi_{i}$ = {run.sensor_positions[i]:g} m" if i < len(run.sensor_positions) else f"sensor {i}"
                 ax.plot(*_finite(run, f"{p}{i}_{ch}"), lw=1.3, label=xi)
             ax.set_ylabel(lab.replace("_i$", f"_i$ ({CHANNEL_NAME[ch]})", 1) if len(chans) > 1 else lab)
             ax.legend(loc="best")
     _time_axes(run, axes)
-    fig.suptitle(title(run, "angle-sensor readings y_i and estimates ω̂_i"))
+    fig.suptitle(title(run, r"angle-sensor readings $y_i$ and estimates $\hat\omega_i$"))
     writer.save(fig, "sensors")
 
 
@@ -155,11 +158,11 @@ def plot_tip_curvature(run, writer):
     fig, axes = _grid(len(chans))
     for ax, ch in zip(axes[:, 0], chans):
         if run.has(f"kappa_m_{ch}"):
-            ax.plot(*_finite(run, f"kappa_m_{ch}"), lw=1.6, color="tab:blue", label="measured κ_m (tip sensor)")
+            ax.plot(*_finite(run, f"kappa_m_{ch}"), lw=1.6, color="tab:blue", label=r"measured $\kappa_m$ (tip sensor)")
         if run.has(f"kappa_tip_{ch}"):
-            ax.plot(*_finite(run, f"kappa_tip_{ch}"), lw=1.0, color="tab:orange", label="plant κ(t, l)")
-        _targets(ax, run, ch, "target κ_d(l)")
-        ax.set_ylabel(f"${SYM[ch]}$-curvature [rad/m]")
+            ax.plot(*_finite(run, f"kappa_tip_{ch}"), lw=1.0, color="tab:orange", label=r"plant $\kappa(t, l)$")
+        _targets(ax, run, ch, r"target $\kappa_d(l)$")
+        ax.set_ylabel(f"$\\kappa_{{{SYM[ch]}}}(t, l)$ [rad/m]")
         ax.legend(loc="best")
     _time_axes(run, axes)
     fig.suptitle(title(run, "tip curvature"))
@@ -182,7 +185,7 @@ def plot_films(run, writer):
             ax = axes[r][c]
             if k in ids:
                 ax.plot(*_finite(run, f"film{k}_kappa"), lw=1.5, color="tab:blue", label=f"film sensor {k + 1}")
-            _targets(ax, run, "theta", "controller target κ_θd")
+            _targets(ax, run, "theta", r"phase target $\kappa_{\theta d}$", segment=k + 1)
             ax.set_ylabel(f"sensor {k + 1} $\\kappa_\\theta$ [rad/m]")
             ax.legend(loc="best")
             c += 1
@@ -207,7 +210,7 @@ def plot_torque(run, writer):
         ax.plot(*_finite(run, f"tau_{ch}"), lw=1.4, color="tab:purple")
         ax.set_ylabel(f"$\\tau_{{{SYM[ch]}}}$ [N m]")
     _time_axes(run, axes)
-    fig.suptitle(title(run, "boundary torque τ(t)"))
+    fig.suptitle(title(run, r"boundary torque $\tau(t)$"))
     writer.save(fig, "torque")
 
 
@@ -227,16 +230,16 @@ def plot_lyapunov(run, writer):
         ax.set_ylabel("V [N rad²]" if what == "V" else r"$\eta$ [rad²/m²]")
         ax.legend(loc="best")
     _time_axes(run, axes)
-    fig.suptitle(title(run, "Lyapunov function V and task function η"))
+    fig.suptitle(title(run, r"Lyapunov function $V$ and task function $\eta$"))
     writer.save(fig, "lyapunov")
 
 
 def plot_errors(run, writer):
     """error_evolution, kappa_error_evolution and the four phase portraits (module comment)."""
     _error_evolution(run, writer, "error_evolution", "wsv_err_", r"\Delta\tilde\omega", "rad",
-                     "weighted-state error Δω̃ = ω̃ᵈ − ω̃")
+                     r"weighted-state error $\Delta\tilde\omega = \tilde\omega^d - \tilde\omega$")
     _error_evolution(run, writer, "kappa_error_evolution", "kappa_err_", r"\Delta\kappa(l)", "rad/m",
-                     "tip curvature error Δκ = κ_d(l) − κ_m")
+                     r"tip curvature error $\Delta\kappa = \kappa_d(l) - \kappa_m$")
     for ch in ("theta", "q"):
         s = SYM[ch]
         if ch not in run.channels():

@@ -18,7 +18,7 @@ FORMATS = tuple(_METADATA)
 
 # Axis-label symbols per channel (mathtext).
 SYM = {"theta": r"\theta", "q": "q"}
-CHANNEL_NAME = {"theta": "θ channel", "q": "q channel"}
+CHANNEL_NAME = {"theta": r"$\theta$ channel", "q": "$q$ channel"}
 
 
 def configure():
@@ -46,18 +46,18 @@ def title(run, what):
 
 
 def mark_phases(ax, run, names=False):
-    """Shades every second phase and draws a dotted line at each phase start; optionally names the phases."""
+    """Shades every second phase and dots each phase start; with names, labels the phases above the axes."""
     if len(run.phases) < 2:
         return
-    trans = ax.get_xaxis_transform()
     for k, ph in enumerate(run.phases):
         if k % 2 == 1:
             ax.axvspan(ph.t_start, ph.t_end, color="0.93", zorder=0, lw=0)
         if k > 0:
             ax.axvline(ph.t_start, color="0.35", ls=":", lw=0.9, zorder=1)
-        if names:
-            ax.text(0.5 * (ph.t_start + ph.t_end), 0.97, ph.label, transform=trans, ha="center", va="top",
-                    fontsize=8, color="0.25", bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 1.5})
+    if names:
+        top = ax.secondary_xaxis("top")
+        top.set_xticks([0.5 * (ph.t_start + ph.t_end) for ph in run.phases], [ph.label for ph in run.phases])
+        top.tick_params(length=0, labelsize=8, labelcolor="0.25")
 
 
 def _visible_axis_labels(ax):
