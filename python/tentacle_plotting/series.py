@@ -86,7 +86,7 @@ def _error_evolution(run, writer, name, prefix, sym, unit, what):
     lin.set_ylabel(f"${sym}$ [{unit}]")
     log.set_ylabel(f"$|{sym}|$ [{unit}]")
     _time_axes(run, axes)
-    lin.legend(loc="lower right")
+    lin.legend(loc="best")
     fig.suptitle(title(run, what))
     writer.save(fig, name)
 
@@ -97,7 +97,7 @@ def _phase_portrait(run, writer, name, ecol, rcol, controller, xlabel, ylabel, w
         if ecol in run.ts and rcol in run.ts:
             m = run.phase_mask(ph) & np.isfinite(run.ts[ecol]) & np.isfinite(run.ts[rcol])
             if m.sum() >= 2:
-                panels.append((ph, run.ts[ecol][m], run.ts[rcol][m]))
+                panels.append((ph, run.ts["t"][m], run.ts[ecol][m], run.ts[rcol][m]))
     if not panels:
         writer.skip(name, f"no {controller} phase with finite {ecol} and {rcol}")
         return
@@ -105,12 +105,12 @@ def _phase_portrait(run, writer, name, ecol, rcol, controller, xlabel, ylabel, w
     nrows = -(-len(panels) // ncols)
     fig, axes = plt.subplots(nrows, ncols, squeeze=False, layout="constrained",
                              figsize=(1.0 + 4.6 * ncols, 1.0 + 4.2 * nrows))
-    for ax, (ph, e, r) in zip(axes.flat, panels):
+    for ax, (ph, t, e, r) in zip(axes.flat, panels):
         ax.axhline(0.0, color="0.5", lw=0.6)
         ax.axvline(0.0, color="0.5", lw=0.6)
         ax.plot(e, r, lw=1.2, color="tab:blue")
-        ax.plot(e[0], r[0], "o", ms=8, color="tab:green", label=f"start t = {ph.t_start:g} s")
-        ax.plot(e[-1], r[-1], "s", ms=7, color="tab:red", label=f"end t = {ph.t_end:g} s")
+        ax.plot(e[0], r[0], "o", ms=8, color="tab:green", label=f"start t = {t[0]:g} s")
+        ax.plot(e[-1], r[-1], "s", ms=7, color="tab:red", label=f"end t = {t[-1]:g} s")
         ax.set_title(ph.label)
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
