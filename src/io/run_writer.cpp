@@ -202,6 +202,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
         {"length", spec.plant.length},
         {"segments", spec.plant.segments},
         {"sensor_positions", sensors},
+        {"cylinder_radius", spec.output.cylinder_radius > 0 ? json(spec.output.cylinder_radius) : json(nullptr)},
         {"phases", phases}}},
       {"diagnostics",
        {{"channels", nc},

@@ -229,6 +229,7 @@ void check_output(Diagnostics& d, const Context& c) {
   if (non_negative(d, "output.sample_every", o.sample_every) && o.sample_every > 0)
     multiple_of_dt(d, "output.sample_every", o.sample_every, c.dt, c.dt_ok, 1);
   non_negative(d, "output.snapshot_every", o.snapshot_every);
+  non_negative(d, "output.cylinder_radius", o.cylinder_radius);
   double total = 0.0;
   for (const auto& ph : c.spec.phases) total += ph.duration;
   if (!std::isfinite(total)) return;

@@ -207,6 +207,7 @@ struct OutputSpec {
   double sample_every = 1.0e-3;        ///< timeseries.csv row spacing, s; 0 = every step
   std::vector<double> snapshots;       ///< shapes.csv snapshot times, s (phase-independent, from t = 0)
   double snapshot_every = 0.0;         ///< in addition, a snapshot every this many s; 0 = off
+  double cylinder_radius = 0.0;        ///< figures only: draw a cylinder of this radius (Problem B coil), m; 0 = none
 
   bool operator==(const OutputSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };

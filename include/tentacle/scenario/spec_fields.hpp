@@ -163,6 +163,7 @@ void describe(V& v, S& p) {
   v.value("sample_every", p.sample_every);
   v.value("snapshots", p.snapshots);
   v.value("snapshot_every", p.snapshot_every);
+  v.value("cylinder_radius", p.cylinder_radius);
 }
 
 template <class V, SpecOf<ScenarioSpec> S>
