@@ -14,7 +14,7 @@ ScenarioSpec parse_scenario(const std::string& yaml_text, const std::vector<std:
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& ex) {
+  } catch (const YAML::Exception& ex) {  // ParserException and the rest carry the position
     diags.add("yaml", "",
               "syntax error at line " + std::to_string(ex.mark.line + 1) + ", column " +
                   std::to_string(ex.mark.column + 1) + ": " + ex.msg);

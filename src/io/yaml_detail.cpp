@@ -40,12 +40,15 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }  // namespace
 
 std::string unknown_key_rule(std::string_view key, const std::vector<std::string>& known) {
-  // Close enough to suggest: one edit for keys of up to 3 characters, else max(2, length / 3).
+  // Close enough to suggest: one edit for keys of up to 3 characters, else max(2, length / 3);
+  // a known key that starts with `key` counts as one edit.
   const std::size_t limit = key.size() <= 3 ? 1 : std::max<std::size_t>(2, key.size() / 3);
   const std::string* best = nullptr;
   std::size_t best_d = limit + 1;
   for (const auto& k : known) {
-    const std::size_t d = edit_distance(key, k);
+    std::size_t d = edit_distance(key, k);
+    if (key.size() >= 3 && k.size() > key.size() && edit_distance(key, std::string_view(k).substr(0, key.size())) == 0)
+      d = std::min<std::size_t>(d, 1);  // an abbreviation: `noise` for `noise_std`
     if (d < best_d) best_d = d, best = &k;
   }
   if (best != nullptr) return "unknown key (did you mean '" + *best + "'?)";
@@ -105,9 +108,9 @@ const Schema& scenario_schema() {
 
 YAML::Node merge_maps(const YAML::Node& base, const YAML::Node& over) {
   YAML::Node out(YAML::NodeType::Map);
-  if (base.IsMap())
+  if (base.IsDefined() && base.IsMap())
     for (const auto& kv : base) out[kv.first.Scalar()] = YAML::Clone(kv.second);
-  if (!over.IsMap()) return out;
+  if (!over.IsDefined() || !over.IsMap()) return out;
   for (const auto& kv : over) {
     const std::string key = kv.first.Scalar();
     const YAML::Node old = out[key];

@@ -35,7 +35,7 @@ struct Schema {
 const Schema& scenario_schema();
 
 // base with over merged on top, key by key; nested maps merge recursively, anything else in over
-// replaces. Non-map arguments count as empty maps. Returns a fresh tree (no aliasing).
+// replaces. Non-map (or undefined) arguments count as empty maps. Returns a fresh tree (no aliasing).
 YAML::Node merge_maps(const YAML::Node& base, const YAML::Node& over);
 
 // Applies `path=value` overrides to the tree (creating a map root if needed); problems to diags.

@@ -199,8 +199,8 @@ void check_locked(Diagnostics& d, const std::string& prefix, const std::vector<i
   if (!proximal && !distal)
     d.add(prefix, list_text(locked),
           "the locked segments must be the first ones (proximal, e.g. [1]), the last ones (distal, e.g. [" +
-              std::to_string(K) + "]) or all " + std::to_string(K) + "; a free segment between locked ones, or a "
-              "locked one between free ones, cannot be driven from the tip");
+              std::to_string(K) + "]) or all " + std::to_string(K) +
+              ": the plant solves one free interval, which starts at the base or ends at the tip (spec §3.3)");
 }
 
 void check_torque(Diagnostics& d, const std::string& prefix, const TorqueScheduleSpec& t) {

@@ -1,0 +1,3 @@
+# expect: sensors.angle_network.positions = []: must list at least one sensor position
+sensors:
+  angle_network: {positions: []}

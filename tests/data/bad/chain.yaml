@@ -1,0 +1,2 @@
+# expect: plant.kind = chain: the vertebra-chain plant is not available yet
+plant: {kind: chain}

@@ -1,0 +1,3 @@
+# expect: plant.length = -1: must be > 0
+plant:
+  length: -1

@@ -1,0 +1,2 @@
+# expect: phases = []: must list at least one phase
+phases: []

@@ -1,0 +1,3 @@
+# expect: yaml: the document must be a map of sections (plant, controller, phases, ...)
+- plant
+- controller

@@ -1,0 +1,2 @@
+# expect: phases = {name: x}: must be a list of phase maps
+phases: {name: x}

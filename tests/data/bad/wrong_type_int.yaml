@@ -1,0 +1,3 @@
+# expect: plant.nodes = abc: must be an integer
+plant:
+  nodes: abc
