@@ -60,7 +60,7 @@ void check_segments(Diagnostics& d, const Context& c, const PlantSpec& p) {
   if (p.nodes < 1) return;
   for (std::size_t k = 0; k < seg.size(); ++k) {
     const double r = seg[k] * p.nodes / c.l;
-    if (std::isfinite(r) && std::abs(r - std::round(r)) > 1e-9 * std::max(1.0, std::abs(r)))
+    if (std::isfinite(r) && std::abs(r - std::round(r)) > 1e-9)
       d.add("plant.segments[" + std::to_string(k) + "]", format_number(seg[k]),
             "must lie on a grid node (s * nodes / length = " + format_number(r) + " is not an integer)");
   }

@@ -13,7 +13,7 @@
 /// - plant [§1, §3]: length > 0; dimension 2 or 3; c_sign +1 or -1 (sigma_C of §3.1); I_rho, EI > 0;
 ///   b, c, rho_b, g, area >= 0; nodes in [8, 100000]; vertebrae >= 1; segments non-empty, > 0,
 ///   strictly increasing, the last equal to length (relative 1e-12), each on a grid node
-///   (s_k * nodes / length an integer within 1e-9); kind chain is not available yet (issue 4).
+///   (s_k * nodes / length an integer within an absolute 1e-9); kind chain is not available yet (issue 4).
 /// - initial shape: mode >= 1; table s strictly increasing (>= 2 points) covering [0, l], theta the
 ///   size of s, q empty or the size of s.
 /// - integrator: dt > 0, max_angle > 0.
