@@ -13,7 +13,11 @@ ScenarioSpec parse_scenario(const std::string& yaml_text, const std::vector<std:
                             Diagnostics& diags) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
+    if (docs.size() > 1)
+      diags.add("yaml", "", "a scenario file holds one document, found " + std::to_string(docs.size()) +
+                                " (only the first is read)");
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::Exception& ex) {  // ParserException and the rest carry the position
     diags.add("yaml", "",
               "syntax error at line " + std::to_string(ex.mark.line + 1) + ", column " +
