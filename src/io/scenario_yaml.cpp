@@ -13,8 +13,12 @@ ScenarioSpec parse_scenario(const std::string& yaml_text, const std::vector<std:
                             Diagnostics& diags) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& ex) {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
+    if (docs.size() > 1)
+      diags.add("yaml", "", "a scenario file holds one document, found " + std::to_string(docs.size()) +
+                                " (only the first is read)");
+    if (!docs.empty()) root = docs.front();
+  } catch (const YAML::Exception& ex) {  // ParserException and the rest carry the position
     diags.add("yaml", "",
               "syntax error at line " + std::to_string(ex.mark.line + 1) + ", column " +
                   std::to_string(ex.mark.column + 1) + ": " + ex.msg);
