@@ -1,0 +1,117 @@
+// The spec's reference results (§8 table, an independent finite-difference prototype) within 2%,
+// and the accuracy of the default discretisation against a converged run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "sim_test_util.hpp"
+
+namespace tentacle {
+namespace {
+
+using testing::load_repo_scenario;
+using testing::run_all;
+using testing::wsv_error;
+
+constexpr double kTol = 0.02;
+
+// decay rate of |e(t)| between two times, 1/s
+double decay_rate(double e1, double e2, double dt) { return std::log(std::abs(e1 / e2)) / dt; }
+
+TEST(ReferenceResults, Sequence1) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/seq1.yaml"));
+  Data d = make_data(m);
+  std::map<long long, double> err;  // by step
+  err[0] = wsv_error(m, d);
+  run_all(m, d, [&](const Data& x) { err[x.step] = wsv_error(m, x); });
+  ASSERT_EQ(d.status, RunStatus::kFinished) << d.message;
+  EXPECT_NEAR(d.designs[0].t1.gains.tau_d[0] / -0.3543, 1.0, kTol);
+  const double ref[] = {2.693, 0.768, 0.219, 0.062, 0.018};
+  for (int k = 0; k <= 4; ++k) EXPECT_NEAR(std::abs(err[k * 500]) / ref[k], 1.0, kTol) << "t = " << 0.5 * k;
+  EXPECT_LT(std::abs(err[4000]), 2e-4);  // 1e-4 at 4 s, Delta omega~ < 0
+  EXPECT_LT(err[4000], 0.0);
+  EXPECT_NEAR(decay_rate(err[2000], err[4000], 2.0) / 2.51, 1.0, kTol);  // slowest eigenvalue -2.51 1/s
+  EXPECT_NEAR(d.plant.w[0](96) / -3.496, 1.0, kTol);                     // final theta(l)
+}
+
+TEST(ReferenceResults, Sequence1LiteralDesiredState) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {"controller.desired=literal"}));
+  Data d = make_data(m);
+  run_all(m, d);
+  ASSERT_EQ(d.status, RunStatus::kFinished);
+  EXPECT_NEAR(d.plant.tau[0] / -0.363, 1.0, kTol);
+  // residual error against the literal weighted state: 0.0575 rad
+  const double resid = d.designs[0].t1.wsv_lit[0] - m.phases[0].network.wsv.dot(d.plant.w[0]);
+  EXPECT_NEAR(std::abs(resid) / 0.0575, 1.0, kTol);
+}
+
+TEST(ReferenceResults, Sequence2) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/seq2.yaml"));
+  Data d = make_data(m);
+  std::map<long long, double> err;
+  run_all(m, d, [&](const Data& x) {
+    if (x.phase == 1) err[x.step] = wsv_error(m, x);
+  });
+  ASSERT_EQ(d.status, RunStatus::kFinished) << d.message;
+  EXPECT_NEAR(d.plant.w[0](48) / -1.2578, 1.0, kTol);  // theta_lock(0.5)
+  EXPECT_NEAR(m.phases[1].network.G / 0.07647, 1.0, 1e-3);
+  EXPECT_NEAR(d.designs[1].t1.gains.tau_d[0] / 0.5634, 1.0, kTol);
+  EXPECT_NEAR(decay_rate(err[6000], err[8000], 2.0) / 3.00, 1.0, kTol);  // slowest eigenvalue -3.00 1/s
+  EXPECT_NEAR(d.plant.w[0](96) / 1.448, 1.0, kTol);                      // theta(l)
+}
+
+TEST(ReferenceResults, ProblemBCoilOnThePde) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/problem_b_coil.yaml"));
+  Data d = make_data(m);
+  std::map<long long, std::array<double, 2>> err;
+  run_all(m, d, [&](const Data& x) {
+    err[x.step] = {10.0 - x.exact.kappa_m[0], 0.2 - x.exact.kappa_m[1]};
+  });
+  ASSERT_EQ(d.status, RunStatus::kFinished) << d.message;
+  EXPECT_NEAR(d.exact.kappa_m[0], 10.000, 10.0 * 1e-3);
+  EXPECT_NEAR(d.exact.kappa_m[1], 0.200, 0.2 * 1e-3);
+  EXPECT_NEAR(d.plant.tau[0] / 0.977, 1.0, kTol);
+  EXPECT_NEAR(d.plant.tau[1] / 0.0195, 1.0, kTol);
+  // the tip error decays at the dominant observable rate: the second-slowest closed-loop eigenvalue, -3.157 (theta)
+  // and -3.783 (q) (eigenvalues: eigenvalues_test.cpp), measured free of the unknown offset by three points
+  auto rate3 = [&](int ch) {
+    return std::log((err[1000][ch] - err[1500][ch]) / (err[1500][ch] - err[2000][ch])) / 0.5;
+  };
+  EXPECT_NEAR(rate3(0) / 3.157, 1.0, kTol);
+  EXPECT_NEAR(rate3(1) / 3.783, 1.0, kTol);
+  EXPECT_NEAR(d.plant.w[0](96) / 15.5, 1.0, kTol);
+}
+
+TEST(Accuracy, DefaultDiscretisationWithinOneMilliradianOfAConvergedRun) {
+  // N = 96, dt = 1 ms against N = 384, dt = 0.1 ms: max |theta| difference on the coarse nodes from t = 0.2 s on.
+  // Before that the law's initial torque step (tau(0) = tau_d + G k1 Delta omega~(0) = -8.6 N m) sends a damped
+  // wave front down the arm, which any grid resolves only to first order (measured with tentacle run: 0.03 rad
+  // at N = 96 and 0.008 rad at N = 384 at t = 0.02 s, the same at dt = 1e-4 s: a spatial error, not a temporal one).
+  const Model coarse = compile(load_repo_scenario("scenarios/paper/seq1.yaml"));
+  const Model fine = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {"plant.nodes=384", "integrator.dt=1e-4"}));
+  Data dc = make_data(coarse), df = make_data(fine);
+  double worst = 0.0, worst_t = 0.0;
+  int worst_node = 0;
+  while (step(coarse, dc) == RunStatus::kRunning || dc.status == RunStatus::kFinished) {
+    for (int k = 0; k < 10; ++k) step(fine, df);
+    if (dc.step % 50 == 0 && dc.plant.t >= 0.2 - 1e-12)
+      for (int i = 0; i <= 96; ++i) {
+        const double e = std::abs(dc.plant.w[0](i) - df.plant.w[0](4 * i));
+        if (e > worst) {
+          worst = e;
+          worst_t = dc.plant.t;
+          worst_node = i;
+        }
+      }
+    if (dc.status == RunStatus::kFinished) break;
+  }
+  EXPECT_LT(worst, 1e-3) << "worst " << worst << " rad at t = " << worst_t << " s, node " << worst_node;
+  double final_err = 0.0;
+  for (int i = 0; i <= 96; ++i) final_err = std::max(final_err, std::abs(dc.plant.w[0](i) - df.plant.w[0](4 * i)));
+  EXPECT_LT(final_err, 1e-4);
+  RecordProperty("max_difference_rad", std::to_string(worst));
+}
+
+}  // namespace
+}  // namespace tentacle
