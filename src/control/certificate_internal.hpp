@@ -9,8 +9,10 @@
 
 namespace tentacle::internal {
 
-/// evaluate_certificate without the input checks (callers have validated once).
-CertificatePoint evaluate_unchecked(CertificateVariant v, const CertificateChannel& ch, double alpha);
+/// evaluate_certificate without the input checks (callers have validated once). With
+/// with_inequalities = false only P, Q, their eigenvalues and gamma are filled (for inner loops).
+CertificatePoint evaluate_unchecked(CertificateVariant v, const CertificateChannel& ch, double alpha,
+                                    bool with_inequalities = true);
 
 /// Ascending eigenvalues of a symmetric 2x2 matrix.
 Eigen::Vector2d symmetric_eigenvalues(const Eigen::Matrix2d& A);

@@ -120,62 +120,68 @@ Eigen::Matrix2d sym(double a, double b, double d) {
 }
 
 // Tier-1 (determinant) conditions are recognised by their label.
-void add(CertificatePoint& pt, std::string id, std::string formula, double lhs, double rhs, bool defining = true,
-         bool p_condition = false) {
-  const int tier = (id == "(4.4)" || id == "(C3)" || id == "(4.7)" || id == "(B3)") ? 1 : 0;
-  pt.inequalities.push_back({std::move(id), std::move(formula), lhs, rhs, defining, p_condition, tier});
-}
+// Collects a variant's inequalities (skipped, no strings built, when only the matrices are wanted).
+struct Builder {
+  CertificatePoint& pt;
+  bool with_inequalities;
+  void add(const char* id, const char* formula, double lhs, double rhs, bool defining = true, bool p_condition = false) {
+    if (!with_inequalities) return;
+    const std::string sid = id;
+    const int tier = (sid == "(4.4)" || sid == "(C3)" || sid == "(4.7)" || sid == "(B3)") ? 1 : 0;
+    pt.inequalities.push_back({sid, formula, lhs, rhs, defining, p_condition, tier});
+  }
+};
 
 // Theorem 1 as printed, spec §7.1: (4.3), (4.4), (A2.2); P (A2.4), Q (A2.8).
-void theorem1_printed(const CertificateChannel& ch, double a, CertificatePoint& pt) {
+void theorem1_printed(const CertificateChannel& ch, double a, Builder& out) {
   const double S = theorem1_stiffness(ch), I = ch.I_rho;
   const double q11 = ch.b + ch.k2 - a * I;
   const double q12 = 0.5 * (a * ch.b + ch.k1 + a * ch.k2 - ch.M * (1.0 + a));
-  add(pt, "(4.3)", "b + k2 - alpha I_rho > 0", ch.b + ch.k2, a * I);
-  add(pt, "(4.4)", "alpha (b + k2 - alpha I_rho)(S + k1) - (alpha b + k1 + alpha k2 - M (1 + alpha))^2 / 4 > 0",
+  out.add("(4.3)", "b + k2 - alpha I_rho > 0", ch.b + ch.k2, a * I);
+  out.add("(4.4)", "alpha (b + k2 - alpha I_rho)(S + k1) - (alpha b + k1 + alpha k2 - M (1 + alpha))^2 / 4 > 0",
       a * q11 * (S + ch.k1), q12 * q12);
-  add(pt, "(A2.2)", "4 I_rho S - alpha^2 > 0", 4.0 * I * S, a * a);
-  add(pt, "P>0", "S - alpha^2 I_rho > 0 (P of (A2.4) positive definite; not printed)", S, a * a * I, false, true);
-  pt.P = sym(I, a * I, S);
-  pt.Q = sym(q11, q12, a * (S + ch.k1));
+  out.add("(A2.2)", "4 I_rho S - alpha^2 > 0", 4.0 * I * S, a * a);
+  out.add("P>0", "S - alpha^2 I_rho > 0 (P of (A2.4) positive definite; not printed)", S, a * a * I, false, true);
+  out.pt.P = sym(I, a * I, S);
+  out.pt.Q = sym(q11, q12, a * (S + ch.k1));
 }
 
 // Theorem 1 corrected, spec §7.2: (C1)-(C3); P (A2.4), Q_c.
-void theorem1_corrected(const CertificateChannel& ch, double a, CertificatePoint& pt) {
+void theorem1_corrected(const CertificateChannel& ch, double a, Builder& out) {
   const double S = theorem1_stiffness(ch), I = ch.I_rho, M = ch.M;
   const double q11 = ch.b + ch.k2 - a * I - M;
   const double q22 = a * (S + ch.k1 - M);
   const double q = 0.5 * (ch.k1 + a * (ch.b + ch.k2) + M * (1.0 + a));
-  add(pt, "(C1)", "S - alpha^2 I_rho > 0", S, a * a * I);
-  add(pt, "(C2)", "b + k2 - alpha I_rho - M > 0", ch.b + ch.k2, a * I + M);
-  add(pt, "(C3)", "(b + k2 - alpha I_rho - M) alpha (S + k1 - M) - (k1 + alpha (b + k2) + M (1 + alpha))^2 / 4 > 0",
+  out.add("(C1)", "S - alpha^2 I_rho > 0", S, a * a * I);
+  out.add("(C2)", "b + k2 - alpha I_rho - M > 0", ch.b + ch.k2, a * I + M);
+  out.add("(C3)", "(b + k2 - alpha I_rho - M) alpha (S + k1 - M) - (k1 + alpha (b + k2) + M (1 + alpha))^2 / 4 > 0",
       q11 * q22, q * q);
-  pt.P = sym(I, a * I, S);
-  pt.Q = sym(q11, -q, q22);
+  out.pt.P = sym(I, a * I, S);
+  out.pt.Q = sym(q11, -q, q22);
 }
 
 // Theorem 2 as printed, spec §7.3: (4.6)-(4.8); P (A3.7); no Q. C = sigma_C c (spec §3.1 Alt.).
-void theorem2_printed(const CertificateChannel& ch, double a, CertificatePoint& pt) {
+void theorem2_printed(const CertificateChannel& ch, double a, Builder& out) {
   const double l = ch.l, I = ch.I_rho, C = ch.sigma_c * ch.c, M = ch.M;
   const double g46 = 0.5 * l * ch.b - 0.5 * l * a * I + ch.k2 - M;
-  add(pt, "(4.6)", "l b / 2 - l alpha I_rho / 2 + K2 - M > 0", 0.5 * l * ch.b + ch.k2, 0.5 * l * a * I + M);
-  add(pt, "(4.7)", "alpha (l b/2 - l alpha I_rho/2 + K2 - M)(l C/2 - M + K1) - alpha (K1 - l C)(l b/2 + K2) > 0",
+  out.add("(4.6)", "l b / 2 - l alpha I_rho / 2 + K2 - M > 0", 0.5 * l * ch.b + ch.k2, 0.5 * l * a * I + M);
+  out.add("(4.7)", "alpha (l b/2 - l alpha I_rho/2 + K2 - M)(l C/2 - M + K1) - alpha (K1 - l C)(l b/2 + K2) > 0",
       a * g46 * (0.5 * l * C - M + ch.k1), a * (ch.k1 - l * C) * (0.5 * l * ch.b + ch.k2));
-  add(pt, "(4.8)", "4 C - alpha^2 I_rho > 0", 4.0 * C, a * a * I);
-  add(pt, "P>0", "4 C - alpha^2 l I_rho > 0 (P of (A3.7) positive definite)", 4.0 * C, a * a * l * I, false, true);
-  pt.P = sym(0.5 * l * I, 0.25 * a * l * I, 0.5 * C);
+  out.add("(4.8)", "4 C - alpha^2 I_rho > 0", 4.0 * C, a * a * I);
+  out.add("P>0", "4 C - alpha^2 l I_rho > 0 (P of (A3.7) positive definite)", 4.0 * C, a * a * l * I, false, true);
+  out.pt.P = sym(0.5 * l * I, 0.25 * a * l * I, 0.5 * C);
 }
 
 // Theorem 2 corrected, spec §7.4: (B1)-(B3) on m e'' + d_c e' + k_c e = -Delta h.
-void theorem2_corrected(const CertificateChannel& ch, double a, CertificatePoint& pt) {
+void theorem2_corrected(const CertificateChannel& ch, double a, Builder& out) {
   const double l2 = ch.l * ch.l, M = ch.M;
   const double m = 0.5 * l2 * ch.I_rho, d = 0.5 * l2 * ch.b + ch.k2, k = ch.k1 - ch.sigma_c * 0.5 * l2 * ch.c;
   const double q11 = d - a * m - M, q22 = a * (k - M), q = 0.5 * (a * d + M * (1.0 + a));
-  add(pt, "(B1)", "k_c - alpha^2 m > 0", k, a * a * m);
-  add(pt, "(B2)", "d_c - alpha m - M > 0", d, a * m + M);
-  add(pt, "(B3)", "(d_c - alpha m - M) alpha (k_c - M) - (alpha d_c + M (1 + alpha))^2 / 4 > 0", q11 * q22, q * q);
-  pt.P = sym(m, a * m, k);
-  pt.Q = sym(q11, -q, q22);
+  out.add("(B1)", "k_c - alpha^2 m > 0", k, a * a * m);
+  out.add("(B2)", "d_c - alpha m - M > 0", d, a * m + M);
+  out.add("(B3)", "(d_c - alpha m - M) alpha (k_c - M) - (alpha d_c + M (1 + alpha))^2 / 4 > 0", q11 * q22, q * q);
+  out.pt.P = sym(m, a * m, k);
+  out.pt.Q = sym(q11, -q, q22);
 }
 
 }  // namespace
@@ -190,14 +196,16 @@ CertificatePoint evaluate_certificate(CertificateVariant v, const CertificateCha
 
 namespace internal {
 
-CertificatePoint evaluate_unchecked(CertificateVariant v, const CertificateChannel& ch, double alpha) {
+CertificatePoint evaluate_unchecked(CertificateVariant v, const CertificateChannel& ch, double alpha,
+                                    bool with_inequalities) {
   CertificatePoint pt;
   pt.alpha = alpha;
+  Builder b{pt, with_inequalities};
   switch (v) {
-    case CertificateVariant::kTheorem1Printed: theorem1_printed(ch, alpha, pt); break;
-    case CertificateVariant::kTheorem1Corrected: theorem1_corrected(ch, alpha, pt); break;
-    case CertificateVariant::kTheorem2Printed: theorem2_printed(ch, alpha, pt); break;
-    case CertificateVariant::kTheorem2Corrected: theorem2_corrected(ch, alpha, pt); break;
+    case CertificateVariant::kTheorem1Printed: theorem1_printed(ch, alpha, b); break;
+    case CertificateVariant::kTheorem1Corrected: theorem1_corrected(ch, alpha, b); break;
+    case CertificateVariant::kTheorem2Printed: theorem2_printed(ch, alpha, b); break;
+    case CertificateVariant::kTheorem2Corrected: theorem2_corrected(ch, alpha, b); break;
   }
   pt.P_eigenvalues = symmetric_eigenvalues(pt.P);
   if (pt.Q) {
