@@ -14,6 +14,9 @@ namespace tentacle::internal {
 CertificatePoint evaluate_unchecked(CertificateVariant v, const CertificateChannel& ch, double alpha,
                                     bool with_inequalities = true);
 
+/// Adds "field = v: must be finite / > 0 (strict) / >= 0" to d when v breaks the rule.
+void require_number(Diagnostics& d, const std::string& field, double v, bool strict);
+
 /// Ascending eigenvalues of a symmetric 2x2 matrix.
 Eigen::Vector2d symmetric_eigenvalues(const Eigen::Matrix2d& A);
 

@@ -8,16 +8,22 @@
 
 namespace tentacle {
 
+namespace internal {
+
+void require_number(Diagnostics& d, const std::string& field, double v, bool strict) {
+  if (!std::isfinite(v)) {
+    d.add(field, format_number(v), "must be finite");
+  } else if (strict ? !(v > 0.0) : !(v >= 0.0)) {
+    d.add(field, format_number(v), strict ? "must be > 0" : "must be >= 0");
+  }
+}
+
+}  // namespace internal
+
 Diagnostics validate_certificate_channel(const CertificateChannel& ch, const std::string& prefix) {
   Diagnostics d;
   const std::string p = prefix.empty() ? "" : prefix + ".";
-  auto check = [&](const char* name, double v, bool strict) {
-    if (!std::isfinite(v)) {
-      d.add(p + name, format_number(v), "must be finite");
-    } else if (strict ? !(v > 0.0) : !(v >= 0.0)) {
-      d.add(p + name, format_number(v), strict ? "must be > 0" : "must be >= 0");
-    }
-  };
+  auto check = [&](const char* name, double v, bool strict) { internal::require_number(d, p + name, v, strict); };
   check("I_rho", ch.I_rho, true);
   check("EI", ch.EI, true);
   check("b", ch.b, false);
