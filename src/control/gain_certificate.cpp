@@ -28,7 +28,7 @@ Diagnostics validate_certificate_channel(const CertificateChannel& ch, const std
   check("EI", ch.EI, true);
   check("b", ch.b, false);
   check("c", ch.c, false);
-  if (ch.sigma_c != 1 && ch.sigma_c != -1) d.add(p + "c_sign", std::to_string(ch.sigma_c), "must be +1 or -1");
+  if (ch.sigma_c != 1 && ch.sigma_c != -1) d.add(p + "sigma_c", std::to_string(ch.sigma_c), "must be +1 or -1");
   check("Lambda", ch.Lambda, true);
   check("l", ch.l, true);
   check("k1", ch.k1, false);
