@@ -38,14 +38,14 @@ const char* variant_title(CertificateVariant v) {
   return "";
 }
 
-void scan_text(std::string& o, const AlphaScan& s, bool holds) {
+void scan_text(std::string& o, const AlphaScan& s, bool holds, bool printed_q) {
   const CertificatePoint& p = s.at;
   if (holds) {
     o += fmt::format("      alpha in {}   alpha* = {}", intervals(s.feasible), g4(p.alpha));
   } else {
     o += fmt::format("      no feasible alpha on the grid; closest alpha = {}", g4(p.alpha));
   }
-  if (p.gamma) o += fmt::format("   gamma* = {} 1/s", g4(*p.gamma));
+  if (p.gamma) o += fmt::format("   gamma* = {} 1/s{}", g4(*p.gamma), printed_q ? " (printed Q: not a guarantee)" : "");
   o += "\n";
   o += fmt::format("      P = {}   lambda(P) = {}, {}\n", matrix(p.P), g4(p.P_eigenvalues(0)), g4(p.P_eigenvalues(1)));
   if (p.Q) {
@@ -94,14 +94,15 @@ void check_text(std::string& o, const ChannelCheck& c) {
                    pole(p.slow), pole(p.fast), p.stable() ? "stable" : "UNSTABLE");
   for (const CertificateReport* r : {&c.printed, &c.corrected}) {
     o += fmt::format("  {}   {}\n", variant_title(r->variant), r->holds() ? "HOLDS" : "FAILS");
-    scan_text(o, r->scan, r->holds());
+    scan_text(o, r->scan, r->holds(), r->variant == CertificateVariant::kTheorem1Printed);
     if (r->with_p_condition) {
       o += fmt::format("    with P > 0 instead of {}:   {}\n", th == 1 ? "(A2.2)" : "(4.8)",
                        r->with_p_condition->holds() ? "holds" : "fails");
       const AlphaScan& w = *r->with_p_condition;
       if (w.holds()) {
         o += fmt::format("      alpha in {}   alpha* = {}", intervals(w.feasible), g4(w.at.alpha));
-        o += w.at.gamma ? fmt::format("   gamma* = {} 1/s\n", g4(*w.at.gamma)) : std::string("\n");
+        o += w.at.gamma ? fmt::format("   gamma* = {} 1/s{}\n", g4(*w.at.gamma), th == 1 ? " (printed Q)" : "")
+                        : std::string("\n");
       }
     }
     if (r->failure) {

@@ -47,6 +47,15 @@ std::pair<double, double> eig(double a, double b, double d) {
   return {tr / 2.0 - s, tr / 2.0 + s};
 }
 
+// The variant holds and its best point is (alpha, gamma) within the tolerances (spec digits).
+void expect_best(V v, const CertificateChannel& ch, double alpha, double gamma, double tol_alpha, double tol_gamma) {
+  const CertificateReport r = certify(v, ch);
+  ASSERT_TRUE(r.holds()) << to_string(v) << " M = " << ch.M;
+  ASSERT_TRUE(r.scan.at.gamma.has_value());
+  EXPECT_NEAR(r.scan.at.alpha, alpha, tol_alpha) << to_string(v) << " M = " << ch.M;
+  EXPECT_NEAR(*r.scan.at.gamma, gamma, tol_gamma) << to_string(v) << " M = " << ch.M;
+}
+
 TEST(Theorem1Printed, HoldsOnTheSpecIntervalWithEdgesSolvedIndependently) {
   const CertificateChannel ch = paper();
   const CertificateReport r = certify(V::kTheorem1Printed, ch);
@@ -116,10 +125,8 @@ TEST(Theorem1Corrected, FailsAtM10WithPaperGainsAndExplainsTheDampingGain) {
 }
 
 TEST(Theorem1Corrected, HoldsWithK2Of30) {
+  expect_best(V::kTheorem1Corrected, paper(20, 30, 10), 0.84, 0.055, 5e-3, 5e-4);
   const CertificateReport r = certify(V::kTheorem1Corrected, paper(20, 30, 10));
-  ASSERT_TRUE(r.holds());
-  EXPECT_NEAR(r.scan.at.alpha, 0.84, 5e-3);
-  EXPECT_NEAR(*r.scan.at.gamma, 0.055, 5e-4);
   // (C2) edge alpha = (b + k2 - M) / I_rho = 20060 lies off the grid, so the set is bounded by (C3) on both sides.
   for (double edge : {r.scan.feasible[0].lo, r.scan.feasible[0].hi}) {
     EXPECT_NEAR(find(evaluate_certificate(V::kTheorem1Corrected, paper(20, 30, 10), edge), "(C3)").relative_margin(),
@@ -128,14 +135,8 @@ TEST(Theorem1Corrected, HoldsWithK2Of30) {
 }
 
 TEST(Theorem1Corrected, SmallerBoundsAndTheInfeasibilityThreshold) {
-  const CertificateReport m1 = certify(V::kTheorem1Corrected, paper(20, 8, 1.0));
-  ASSERT_TRUE(m1.holds());
-  EXPECT_NEAR(m1.scan.at.alpha, 2.42, 5e-3);
-  EXPECT_NEAR(*m1.scan.at.gamma, 0.071, 5e-4);
-  const CertificateReport m0 = certify(V::kTheorem1Corrected, paper(20, 8, 0.0032));
-  ASSERT_TRUE(m0.holds());
-  EXPECT_NEAR(m0.scan.at.alpha, 2.61, 5e-3);
-  EXPECT_NEAR(*m0.scan.at.gamma, 0.090, 5e-4);
+  expect_best(V::kTheorem1Corrected, paper(20, 8, 1.0), 2.42, 0.071, 5e-3, 5e-4);
+  expect_best(V::kTheorem1Corrected, paper(20, 8, 0.0032), 2.61, 0.090, 5e-3, 5e-4);
   // "Infeasible for M >~ 4.5" (measured threshold 4.42).
   EXPECT_TRUE(certify(V::kTheorem1Corrected, paper(20, 8, 4.4)).holds());
   EXPECT_FALSE(certify(V::kTheorem1Corrected, paper(20, 8, 4.5)).holds());
@@ -172,14 +173,8 @@ TEST(Theorem2Printed, EquationFourSevenAndTheLargeC) {
 }
 
 TEST(Theorem2Corrected, ThetaAndQChannels) {
-  const CertificateReport th = certify(V::kTheorem2Corrected, paper(25, 8, 0.0));
-  ASSERT_TRUE(th.holds());
-  EXPECT_NEAR(th.scan.at.alpha, 0.58, 5e-3);
-  EXPECT_NEAR(*th.scan.at.gamma, 0.29, 5e-3);
-  const CertificateReport q = certify(V::kTheorem2Corrected, paper(15, 4, 0.0));
-  ASSERT_TRUE(q.holds());
-  EXPECT_NEAR(q.scan.at.alpha, 0.50, 5e-3);
-  EXPECT_NEAR(*q.scan.at.gamma, 0.25, 5e-3);
+  expect_best(V::kTheorem2Corrected, paper(25, 8, 0.0), 0.58, 0.29, 5e-3, 5e-3);
+  expect_best(V::kTheorem2Corrected, paper(15, 4, 0.0), 0.50, 0.25, 5e-3, 5e-3);
   // "theta feasible for M <~ 4, q for M <~ 2, M = 10 infeasible". Measured limits are 4.89 and 2.62
   // (spec's "<~" values are conservative).
   EXPECT_TRUE(certify(V::kTheorem2Corrected, paper(25, 8, 4.0)).holds());
@@ -207,29 +202,24 @@ TEST(Theorem2Corrected, MatricesMatchTheClosedLoopOfSection6) {
   EXPECT_NEAR((*p.Q)(1, 1), a * (k - M), 1e-12);
 }
 
+// Poles of theorem's reduced model for ch against the quadratic formula on (m, d, k) and the spec values.
+ReducedPoles expect_poles(int theorem, const CertificateChannel& ch, long double m, long double d, long double k,
+                          double spec_slow, double tol_slow, double spec_fast, double tol_fast) {
+  const long double s = std::sqrt(d * d - 4 * m * k);
+  const auto slow = static_cast<double>((-d + s) / (2 * m)), fast = static_cast<double>((-d - s) / (2 * m));
+  const ReducedPoles p = reduced_poles(theorem, ch);
+  EXPECT_NEAR(p.slow.real(), slow, 1e-9 * std::abs(slow));
+  EXPECT_NEAR(p.fast.real(), fast, 1e-9 * std::abs(fast));
+  EXPECT_NEAR(p.slow.real(), spec_slow, tol_slow);
+  EXPECT_NEAR(p.fast.real(), spec_fast, tol_fast);
+  return p;
+}
+
 TEST(ReducedPoles, MatchTheQuadraticFormulaAndTheSpec) {
-  auto roots = [](long double m, long double d, long double k) {
-    const long double s = std::sqrt(d * d - 4 * m * k);
-    return std::pair<double, double>{static_cast<double>((-d + s) / (2 * m)), static_cast<double>((-d - s) / (2 * m))};
-  };
-  const ReducedPoles a = reduced_poles(1, paper());
-  const auto [a_slow, a_fast] = roots(1e-3L, 8.06L, 68.315L + 20.0L);
-  EXPECT_NEAR(a.slow.real(), a_slow, 1e-9 * std::abs(a_slow));
-  EXPECT_NEAR(a.fast.real(), a_fast, 1e-9 * std::abs(a_fast));
-  EXPECT_NEAR(a.slow.real(), -10.97, 5e-3);
-  EXPECT_NEAR(a.fast.real(), -8049, 0.5);
-  const ReducedPoles th = reduced_poles(2, paper(25, 8));
-  const auto [t_slow, t_fast] = roots(0.5e-3L, 8.03L, 25.0L - 0.0425L);
-  EXPECT_NEAR(th.slow.real(), t_slow, 1e-9 * std::abs(t_slow));
-  EXPECT_NEAR(th.fast.real(), t_fast, 1e-9 * std::abs(t_fast));
-  EXPECT_NEAR(th.slow.real(), -3.11, 5e-3);
-  EXPECT_NEAR(th.fast.real(), -1.6e4, 0.05e4);
-  const ReducedPoles q = reduced_poles(2, paper(15, 4));
-  const auto [q_slow, q_fast] = roots(0.5e-3L, 4.03L, 15.0L - 0.0425L);
-  EXPECT_NEAR(q.slow.real(), q_slow, 1e-9 * std::abs(q_slow));
-  EXPECT_NEAR(q.fast.real(), q_fast, 1e-9 * std::abs(q_fast));
-  EXPECT_NEAR(q.slow.real(), -3.71, 5e-3);
-  EXPECT_NEAR(q.fast.real(), -8.1e3, 0.05e3);
+  // Spec §7.5: A -10.97, -8049; B theta -3.11, -1.6e4; q -3.71, -8.1e3.
+  const ReducedPoles a = expect_poles(1, paper(), 1e-3L, 8.06L, 68.315L + 20.0L, -10.97, 5e-3, -8049, 0.5);
+  const ReducedPoles th = expect_poles(2, paper(25, 8), 0.5e-3L, 8.03L, 25.0L - 0.0425L, -3.11, 5e-3, -1.6e4, 0.05e4);
+  const ReducedPoles q = expect_poles(2, paper(15, 4), 0.5e-3L, 4.03L, 15.0L - 0.0425L, -3.71, 5e-3, -8.1e3, 0.05e3);
   EXPECT_TRUE(a.stable() && th.stable() && q.stable());
   // Underdamped case: complex pair with real part -d / 2m.
   const ReducedPoles u = reduced_poles(1, paper(20, 0.0, 0.0));

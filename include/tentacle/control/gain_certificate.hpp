@@ -28,8 +28,30 @@
 /// Procedure (spec §7): alpha on a logarithmic grid from 1e-4 to 1e4 (100 points per decade), feasible
 /// runs of grid points turned into intervals whose edges are refined by bisection (relative error
 /// < 1e-12), alpha* = argmax gamma refined by golden section between the neighbouring grid points.
-/// A feasible window narrower than one grid step (2.3 % in alpha) can be missed: the report says
-/// "infeasible on the grid" in that case, never "feasible" wrongly.
+/// A feasible window narrower than one grid step (2.3 % in alpha) is found only when it lies next to the
+/// grid point closest to feasibility (that point is refined by golden section); others can be missed, and
+/// the report then says "no feasible alpha on the grid". It never reports an infeasible alpha as feasible.
+///
+/// Inequalities (ids as in the report; S = EI Lambda - sigma_C c; m, d_c, k_c as above; C = sigma_C c):
+///   Theorem 1 printed   (4.3)  b + k2 - alpha I_rho > 0
+///                       (4.4)  alpha (b + k2 - alpha I_rho)(S + k1) - (alpha b + k1 + alpha k2 - M (1 + alpha))^2 / 4 > 0
+///                       (A2.2) 4 I_rho S - alpha^2 > 0
+///                       P>0    S - alpha^2 I_rho > 0  (P (A2.4) > 0; reported, replaces (A2.2) in with_p_condition)
+///     P = [[I_rho, alpha I_rho], [alpha I_rho, S]],  Q (A2.8) = [[b + k2 - alpha I_rho, q12], [q12, alpha (S + k1)]],
+///     q12 = (alpha b + k1 + alpha k2 - M (1 + alpha)) / 2.
+///   Theorem 1 corrected (C1) S - alpha^2 I_rho > 0
+///                       (C2) b + k2 - alpha I_rho - M > 0
+///                       (C3) (b + k2 - alpha I_rho - M) alpha (S + k1 - M) - q^2 > 0,  q = (k1 + alpha (b + k2) + M (1 + alpha)) / 2
+///     P as above,  Q_c = [[b + k2 - alpha I_rho - M, -q], [-q, alpha (S + k1 - M)]].
+///   Theorem 2 printed   (4.6) l b/2 - l alpha I_rho/2 + K2 - M > 0
+///                       (4.7) alpha (l b/2 - l alpha I_rho/2 + K2 - M)(l C/2 - M + K1) - alpha (K1 - l C)(l b/2 + K2) > 0
+///                       (4.8) 4 C - alpha^2 I_rho > 0
+///                       P>0   4 C - alpha^2 l I_rho > 0  (P (A3.7) > 0; equals (4.8) at l = 1)
+///     P (A3.7) = [[l I_rho / 2, alpha l I_rho / 4], [alpha l I_rho / 4, C / 2]]; no Q, no gamma.
+///   Theorem 2 corrected (B1) k_c - alpha^2 m > 0
+///                       (B2) d_c - alpha m - M > 0
+///                       (B3) (d_c - alpha m - M) alpha (k_c - M) - q^2 > 0,  q = (alpha d_c + M (1 + alpha)) / 2
+///     P = [[m, alpha m], [alpha m, k_c]],  Q = [[d_c - alpha m - M, -q], [-q, alpha (k_c - M)]].
 
 #include <complex>
 #include <optional>
