@@ -17,6 +17,10 @@ constexpr int kExitInvalid = 2;
 /// Loads and validates; prints every problem to stderr and returns nullopt when invalid.
 std::optional<ScenarioSpec> load_valid_scenario(const std::string& path, const std::vector<std::string>& overrides);
 
+/// check-gains: prints the certificates; 0 when the corrected conditions hold, 1 when not, 2 on bad input.
+int check_gains_command(const std::string& path, const std::vector<std::string>& sets, bool json,
+                        std::optional<double> synth_gamma);
+
 /// Runs the plot script on a run directory; returns its exit code.
 int run_plot_script(const std::string& run_dir);
 

@@ -37,6 +37,18 @@ int main(int argc, char** argv) {
   // show-default
   auto* show = app.add_subcommand("show-default", "Print the embedded default scenario (Sequence 1) as YAML");
 
+  // check-gains
+  std::string cscenario;
+  std::vector<std::string> csets;
+  bool cjson = false;
+  double synth = 0.0;
+  auto* chk = app.add_subcommand("check-gains",
+                                 "Gain certificates of Theorems 1 and 2, as printed and corrected (exit 0: corrected hold)");
+  chk->add_option("scenario", cscenario, "Scenario YAML file")->required();
+  chk->add_option("--set", csets, "Override a field: path=value");
+  chk->add_flag("--json", cjson, "Machine-readable JSON instead of text");
+  auto* synth_opt = chk->add_option("--synthesize", synth, "Find the smallest (k1, k2) certifying this decay rate [1/s]");
+
   // plot
   std::string run_dir;
   auto* plt = app.add_subcommand("plot", "Make the figures of a run directory (PNG and SVG, matplotlib)");
@@ -68,6 +80,9 @@ int main(int argc, char** argv) {
       return cli::kExitOk;
     }
     if (*plt) return cli::run_plot_script(run_dir);
+    if (*chk)
+      return cli::check_gains_command(cscenario, csets, cjson,
+                                      synth_opt->count() > 0 ? std::optional<double>(synth) : std::nullopt);
     if (*run) {
       const auto spec = cli::load_valid_scenario(scenario, sets);
       if (!spec) return cli::kExitInvalid;

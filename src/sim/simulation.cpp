@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "tentacle/control/check_gains.hpp"
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/scenario/validate.hpp"
 
@@ -91,6 +92,20 @@ Model compile(const ScenarioSpec& spec) {
   }
   m.total_steps = first;
   m.t_end = t;
+  // the Lyapunov alpha of each phase and channel, from the gain certificates
+  for (const CertificateTarget& tgt : certificate_targets(spec)) {
+    const CertificateVariant corr = tgt.controller == ControllerKind::kTheorem1 ? CertificateVariant::kTheorem1Corrected
+                                                                                : CertificateVariant::kTheorem2Corrected;
+    const CertificateVariant prin = tgt.controller == ControllerKind::kTheorem1 ? CertificateVariant::kTheorem1Printed
+                                                                                : CertificateVariant::kTheorem2Printed;
+    const CertificateReport rc = certify(corr, tgt.inputs);
+    double alpha = rc.holds() ? rc.scan.at.alpha : 0.0;
+    if (!rc.holds() && tgt.controller == ControllerKind::kTheorem1) {
+      const CertificateReport rp = certify(prin, tgt.inputs);
+      if (rp.holds()) alpha = rp.scan.at.alpha;
+    }
+    if (tgt.phase_index < m.phases.size()) m.phases[tgt.phase_index].lyapunov_alpha[tgt.channel] = alpha;
+  }
   return m;
 }
 
@@ -190,6 +205,7 @@ void begin_phase(const Model& m, Data& d, int p) {
     }
     d.controller = std::make_unique<Theorem2Controller>(design.t2.gains);
   }
+  design.alpha = ph.lyapunov_alpha;
   d.designs.push_back(std::move(design));
   if (d.controller && c.timing == ControlTiming::kContinuous) {
     d.controller->linear_law(d.law);

@@ -57,6 +57,9 @@ struct PhaseModel {
   std::vector<SparseRow> network_rows;
   TorqueSchedule schedule;
   int control_period_steps = 1;
+  /// alpha of the Lyapunov function recorded as V: alpha* of the corrected certificate (spec §7.2, §7.4) where
+  /// it holds, else of the printed one, else 0 (control/check_gains.hpp)
+  Channels lyapunov_alpha{0.0, 0.0};
 };
 
 struct Model {
