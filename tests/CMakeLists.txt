@@ -21,3 +21,16 @@ foreach(dir ${TENTACLE_TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# The plotting script's own tests (tests/python, unittest). Debian's /usr/bin/python3 carries
+# python3-matplotlib (scripts/install-deps.sh); otherwise the python3 on PATH. Tests needing matplotlib
+# skip themselves when it is missing.
+if(EXISTS /usr/bin/python3)
+  set(TENTACLE_TEST_PYTHON /usr/bin/python3)
+else()
+  set(TENTACLE_TEST_PYTHON python3)
+endif()
+add_test(NAME python_plot_tests
+  COMMAND ${TENTACLE_TEST_PYTHON} -m unittest discover -s tests/python
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_plot_tests PROPERTIES TIMEOUT 600)

@@ -13,7 +13,7 @@ std::optional<ScenarioSpec> load_valid_scenario(const std::string& path, const s
   Diagnostics diags;
   ScenarioSpec spec = path.empty() ? parse_scenario(default_scenario_yaml(), overrides, diags)
                                    : load_scenario_file(path, overrides, diags);
-  if (diags.ok()) diags.append(validate(spec));
+  diags.append(validate(spec));  // every problem at once: the reader's and the rules' (validate.hpp)
   if (!diags.ok()) {
     std::cerr << "invalid scenario" << (path.empty() ? std::string(" (embedded default)") : " " + path) << ":\n";
     for (const auto& d : diags.items()) std::cerr << "  " << d.to_string() << "\n";
