@@ -14,23 +14,6 @@ using namespace test;
 
 // ---- invalid scenarios: the corpus tests/data/bad/*.yaml through `tentacle run FILE` ------------------
 
-std::vector<std::string> bad_corpus() {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(source_path("tests/data/bad")))
-    if (e.path().extension() == ".yaml") names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-std::vector<std::string> expect_lines(const std::string& text) {
-  const std::string tag = "# expect: ";
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind(tag, 0) == 0) out.push_back(line.substr(tag.size()));
-  return out;
-}
-
 class CliBadScenario : public testing::TestWithParam<std::string> {};
 
 TEST_P(CliBadScenario, RunExitsTwoAndPrintsEveryExpectedProblem) {
@@ -40,16 +23,18 @@ TEST_P(CliBadScenario, RunExitsTwoAndPrintsEveryExpectedProblem) {
   ASSERT_FALSE(expected.empty()) << GetParam() << " has no '# expect:' line";
   const CliResult r = run_cli(tmp.path(), {"run", "--quiet", "--out", "o", path});
   EXPECT_EQ(r.rc, 2) << r.err;
-  for (const auto& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << "missing: " << e << "\ngot:\n" << r.err;
+  // each problem is a whole line of stderr, indented under "invalid scenario FILE:"
+  for (const auto& e : expected)
+    EXPECT_NE(r.err.find("\n  " + e + "\n"), std::string::npos) << "missing: " << e << "\ngot:\n" << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, CliBadScenario, testing::ValuesIn(bad_corpus()), [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(Corpus, CliBadScenario, testing::ValuesIn(bad_corpus_files()), [](const auto& info) {
   std::string n = info.param.substr(0, info.param.size() - 5);
   std::replace(n.begin(), n.end(), '-', '_');
   return n;
 });
 
-TEST(CliExit, CorpusIsNotEmpty) { EXPECT_GE(bad_corpus().size(), 25u); }
+TEST(CliExit, CorpusIsNotEmpty) { EXPECT_GE(bad_corpus_files().size(), 25u); }
 
 // ---- usage errors and bad overrides ------------------------------------------------------------------
 

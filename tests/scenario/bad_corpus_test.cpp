@@ -13,15 +13,7 @@
 namespace tentacle {
 namespace {
 
-namespace fs = std::filesystem;
-
-std::vector<std::string> corpus() {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(test::source_path("tests/data/bad")))
-    if (e.path().extension() == ".yaml") names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> corpus() { return test::bad_corpus_files(); }
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -30,13 +22,7 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-std::vector<std::string> expectations(const std::string& text) {
-  const std::string tag = "# expect: ";
-  std::vector<std::string> out;
-  for (const auto& line : lines_of(text))
-    if (line.rfind(tag, 0) == 0) out.push_back(line.substr(tag.size()));
-  return out;
-}
+std::vector<std::string> expectations(const std::string& text) { return test::expect_lines(text); }
 
 class BadCorpus : public testing::TestWithParam<std::string> {};
 
