@@ -11,8 +11,7 @@ using namespace test;
 TEST(CliPlot, RunWithPlotWritesTheFigures) {
   TempDir tmp;
   const CliResult r = run_cli(tmp.path(), concat({"run", "--quiet", "--plot"}, short_run("0.5", "[0, 0.25, 0.5]")));
-  // exit code 3 with this message: the plotter found no python3 with matplotlib and numpy
-  if (r.rc == 3 && r.err.find("is missing") != std::string::npos) GTEST_SKIP() << r.err;
+  // scripts/install-deps.sh installs python3-matplotlib: a missing module is a failure here, not a skip
   ASSERT_EQ(r.rc, 0) << r.out << r.err;
   const fs::path figures = tmp.path() / "tentacle-out" / "figures";
   for (const char* f : {"arm_snapshots.png", "error_evolution.png"}) {

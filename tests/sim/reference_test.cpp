@@ -115,3 +115,25 @@ TEST(Accuracy, DefaultDiscretisationWithinOneMilliradianOfAConvergedRun) {
 
 }  // namespace
 }  // namespace tentacle
+
+namespace tentacle {
+namespace {
+
+TEST(PaperLiteralScenarios, StopAsNumericalFailuresAndSaySo) {
+  // the printed switches (neumann base, c = 850 with +C omega): the rigid mode grows at
+  // lambda = (-b + sqrt(b^2 + 4 I_rho c)) / (2 I_rho) = 892 1/s (spec §3.1), so no controller saves the run
+  const double lambda = (-0.06 + std::sqrt(0.06 * 0.06 + 4e-3 * 850)) / 2e-3;
+  EXPECT_NEAR(lambda, 892, 1);
+  for (const char* f : {"seq1", "seq2", "problem_b_coil"}) {
+    const Model m = compile(testing::load_repo_scenario(std::string("scenarios/paper/literal/") + f + ".yaml"));
+    Data d = make_data(m);
+    testing::run_all(m, d);
+    EXPECT_EQ(d.status, RunStatus::kDiverged) << f;
+    // from |omega - omega_r| ~ 1 rad to max_angle = 1000 rad takes about ln(1000) / 892 s ~ 8 ms
+    EXPECT_LT(d.t_fail, 0.05) << f;
+    EXPECT_NE(d.message.find("max_angle"), std::string::npos) << d.message;
+  }
+}
+
+}  // namespace
+}  // namespace tentacle
