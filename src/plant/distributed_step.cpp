@@ -11,6 +11,32 @@ const double kGamma = 1.0 - 1.0 / std::sqrt(2.0);
 const double kDelta = 1.0 - 1.0 / (2.0 * kGamma);
 constexpr double kRest = 1.5707963267948966;
 
+// cos and sin of theta_i along the arm by rotation: with d = theta_{i+1} - theta_i small (|d| <= 0.25 rad),
+// cos/sin of d from their Taylor series to degree 12/13 (truncation < 3e-17) and the addition theorem, which
+// costs a few flops instead of a libm call; larger steps fall back to std::cos/std::sin. Round-off grows like
+// i * eps (1e-14 at 100 nodes), far below the discretisation error.
+struct CosineWalk {
+  double c, s;
+  explicit CosineWalk(double th) : c(std::cos(th)), s(std::sin(th)) {}
+  void advance(double from, double to) {
+    const double d = to - from;
+    if (std::abs(d) > 0.25) {
+      c = std::cos(to);
+      s = std::sin(to);
+      return;
+    }
+    const double d2 = d * d;
+    // cos d = 1 - d^2/2! + ... - d^12/12!; sin d = d (1 - d^2/3! + ... + d^12/13!)
+    const double cd = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 +
+                      d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600))))));
+    const double sd = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880 +
+                      d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800)))))));
+    const double cn = c * cd - s * sd, sn = s * cd + c * sd;
+    c = cn;
+    s = sn;
+  }
+};
+
 // h(w) at every node for the arrays given (gravity_into mirrors compute_gravity without touching d.w).
 void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
                   Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
@@ -22,20 +48,24 @@ void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Ei
     hq.setZero();
     return;
   }
-  if (planar) {  // q = pi/2: only cos(theta) is needed
+  if (planar) {  // q = pi/2: only cos(theta) is needed, by the rotation recurrence along the arm
+    CosineWalk walk(wt(0));
     if (p.gravity == GravityModel::kPaper) {
       const double k = p.rho_b * p.g * p.area, half = 0.5 * m.ds;
-      double acc = 0.0, prev = std::cos(wt(0));
+      double acc = 0.0, prev = walk.c;
       ht(0) = 0.0;
       for (int i = 1; i < n; ++i) {
-        const double f = std::cos(wt(i));
-        acc += half * (prev + f);
-        prev = f;
+        walk.advance(wt(i - 1), wt(i));
+        acc += half * (prev + walk.c);
+        prev = walk.c;
         ht(i) = k * acc;
       }
     } else {
       const double k = p.rho_b * p.g;
-      for (int i = 0; i < n; ++i) ht(i) = -k * (p.length - m.s(i)) * std::cos(wt(i));
+      for (int i = 0; i < n; ++i) {
+        if (i > 0) walk.advance(wt(i - 1), wt(i));
+        ht(i) = -k * (p.length - m.s(i)) * walk.c;
+      }
     }
     hq.setZero();
     return;
