@@ -1,12 +1,110 @@
 #pragma once
 /// \file chain_spec.hpp
-/// Parameters of the vertebra-chain plant (issue 4). Placeholder until the chain plant lands:
-/// a scenario with `plant.kind: chain` is rejected by validation until then.
+/// Parameters of the vertebra-chain plant: the physical arm of the paper's Section 6 as a multibody
+/// model (a serial chain of rigid vertebrae with spring joints, pneumatic joint friction, antagonistic
+/// tendons driven by a DC motor, thick-film curvature sensors). Plain struct, SI units, no Eigen.
+///
+/// The geometry shared with the distributed plant (length l, segment end points, dimension, gravity,
+/// base pose) is NOT here: it is passed to `compile_chain()` as a `ChainGeometry`
+/// (`plant/chain/chain_model.hpp`). Every field below is validated by `validate_chain()`, which names
+/// it `plant.chain.<field>` (nested: `plant.chain.motor.current_limit`).
+///
+/// Defaults describe a plausible rig for the paper's arm: l = 1 m, 0.8 kg/m, 24 vertebrae in two
+/// segments of 12 (spec §8). The paper gives no rig numbers (spec §8 "Experiment"); the reasons for
+/// each value are in docs/chain_plant.md. They are chosen so that (i) the arm stands up under its own
+/// weight (rho g l^3 / EI = 5.2 < 7.84, the self-weight buckling limit), (ii) the tendons reach the
+/// experiment's curvatures 1.4 and -2.25 rad/m well inside the motor's current limit, and (iii) a
+/// locked segment holds the moment change of the experiment's Step 2 (EI * 3.65 rad/m = 5.5 N m).
 
 namespace tentacle {
 
+/// How the commanded boundary torque (ChainInput::torque, N m per channel) reaches the arm.
+enum class ChainActuator {
+  kTipCouple,    ///< ideal couple on the last vertebra, exactly the PDE's EI omega_s(l) = tau (3.3)
+  kTendonIdeal,  ///< tendons with tension difference tau / cable_radius, no motor (ideal driver)
+  kTendonMotor,  ///< tendons driven by the DC motor model below (the rig; default)
+};
+
+/// Pneumatic friction brakes (paper §6: one single-acting mini-cylinder per element, one pneumatic
+/// circuit per segment). Segment pressure p (gauge, Pa) follows its command with a first-order lag;
+/// the piston presses a pad with normal force N = max(0, p * piston_area - spring_preload); every
+/// joint of the segment then has static / kinetic friction torque limits mu_s N r_f / mu_k N r_f.
+struct ChainPneumaticSpec {
+  double time_constant = 0.05;   ///< tau_p of dp/dt = (p_cmd - p) / tau_p, s, > 0
+  double max_pressure = 7.0e5;   ///< supply pressure; commands are clamped to [0, max], Pa, > 0
+  double piston_area = 3.14e-4;  ///< A_p (20 mm bore), m^2, >= 0
+  double spring_preload = 10.0;  ///< return-spring force of the single-acting cylinder, N, >= 0
+  double friction_radius = 0.03; ///< r_f, pad radius from the joint axis, m, >= 0
+  double mu_static = 0.9;        ///< mu_s (rubber pad on aluminium), >= mu_kinetic
+  double mu_kinetic = 0.7;       ///< mu_k, >= 0
+};
+
+/// Antagonistic cables: one pair per channel (planar: one pair), through holes at cable_radius from
+/// the backbone in every vertebra, attached to the tip vertebra, wound on the motor pulley.
+struct ChainTendonSpec {
+  double cable_radius = 0.025;   ///< r, hole distance from the backbone, m, > 0, < vertebra_radius
+  double pretension = 10.0;      ///< T_0 of both cables at zero command, N, >= 0
+};
+
+/// DC motor + gearhead + pulley per channel, current-controlled (values of a 25 mm graphite-brush
+/// motor with a 33:1 planetary gearhead). All friction is referred to the pulley shaft.
+struct ChainMotorSpec {
+  double torque_constant = 0.0302;        ///< k_t, N m / A, > 0
+  double gear_ratio = 33.0;               ///< G (motor turns per pulley turn), > 0
+  double pulley_radius = 0.01;            ///< r_p, m, > 0
+  double current_limit = 3.0;             ///< |i| <= i_max, A, > 0
+  double electrical_time_constant = 5e-4; ///< tau_e of the current loop, s, >= 0 (0: instantaneous)
+  double coulomb_friction = 0.05;         ///< Coulomb friction at the pulley, N m, >= 0
+  double viscous_friction = 1.0e-3;       ///< viscous friction at the pulley, N m s / rad, >= 0
+  double friction_velocity = 0.05;        ///< pulley speed over which Coulomb friction ramps in, rad/s, > 0
+};
+
+/// Polymer thick-film curvature sensor on the upper element of each segment (paper §6), read through
+/// a quarter Wheatstone bridge and an ADC. Law: R(kappa) = R0 exp(-beta kappa) (resistance falls as
+/// curvature rises), bridge V = V_ex (R / (R + R0) - 1/2), counts = round(gain V / LSB) clamped to the
+/// ADC range, LSB = 2 V_ref / 2^bits. See plant/chain/thick_film.hpp.
+struct ChainThickFilmSpec {
+  double length = 0.0;           ///< L_s, film length, m, >= 0; 0 = one vertebra spacing l / links
+  double r0 = 10.0e3;            ///< R0, film resistance when straight, Ohm, > 0
+  double beta = 0.1;             ///< sensitivity, m (gauge factor 10 x 10 mm offset), > 0
+  double excitation = 5.0;       ///< V_ex, bridge supply, V, > 0
+  double gain = 8.0;             ///< instrumentation amplifier gain (+-10 rad/m fills +-9.2 V), > 0
+  double adc_range = 10.0;       ///< V_ref: the ADC reads [-V_ref, V_ref], V, > 0
+  int adc_bits = 16;             ///< ADC resolution, 8..24
+};
+
+/// Time integration inside chain_step (see plant/chain/chain_step.hpp for why this scheme).
+struct ChainIntegratorSpec {
+  double theta = 0.5;            ///< theta-method parameter in [0.5, 1]: 0.5 implicit midpoint (2nd
+                                 ///< order, no numerical damping), 1 backward-Euler-like (damped)
+  double max_substep = 1.0e-3;   ///< chain_step(dt) splits dt into ceil(dt / max_substep) substeps, s, > 0
+  int max_iterations = 30;       ///< fixed-point iterations per substep, >= 2
+  double tolerance = 1.0e-11;    ///< fixed-point convergence on the velocity update, rad/s, > 0
+  int max_halvings = 6;          ///< a substep that does not converge is retried at half size, >= 0
+};
+
 struct ChainSpec {
-  int links = 24;  ///< number of rigid vertebrae
+  int links = 24;                ///< N rigid vertebrae (should equal plant.vertebrae), >= 2
+  int joint_dofs = 2;            ///< 3-D only: 2 (universal, bending) or 3 (spherical, + twist)
+  // ---- mass ----
+  double linear_density = 0.8;   ///< rho_b, vertebra mass = rho_b l / N (hardware lumped in), kg/m, > 0
+  double vertebra_radius = 0.03; ///< outer radius of the (solid-cylinder) vertebra, m, > 0
+  double gap = 0.004;            ///< axial gap between neighbouring vertebrae at a joint, m, >= 0,
+                                 ///< < spacing; the body length is spacing - gap
+  double tip_mass = 0.0;         ///< payload point mass at the tip, kg, >= 0
+  // ---- springs and dampers (per joint, relative rotation of neighbouring vertebrae) ----
+  double EI = 1.5;               ///< bending rigidity, N m^2; joint spring k = EI / spacing, > 0
+  double joint_stiffness = 0.0;  ///< k, N m / rad; > 0 overrides EI / spacing, >= 0
+  double GJ = 1.15;              ///< torsion rigidity (3-DOF joints), N m^2; k_twist = GJ / spacing, > 0
+  double joint_damping = 0.75;   ///< viscous joint damping, N m s / rad, >= 0 (5 % in mode 1)
+  double drag = 0.0;             ///< absolute angular damping per length (the PDE's b), N s / rad, >= 0
+  // ---- actuation, friction, sensing, integration ----
+  ChainActuator actuator = ChainActuator::kTendonMotor;
+  ChainPneumaticSpec pneumatic;
+  ChainTendonSpec tendon;
+  ChainMotorSpec motor;
+  ChainThickFilmSpec film;
+  ChainIntegratorSpec integrator;
 };
 
 }  // namespace tentacle

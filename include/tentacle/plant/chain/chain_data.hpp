@@ -1,0 +1,100 @@
+#pragma once
+/// \file chain_data.hpp
+/// Everything that changes while the chain runs: state, the outputs the sensors read, workspace.
+/// One `ChainData` per run (make_chain_data); `chain_step()` updates it in place without allocating.
+///
+/// Outputs are refreshed at the end of every chain_step (and by chain_set_state):
+/// - `vertebrae[i]`: arc-length span [s_start, s_end] and the absolute angles of vertebra i in the
+///   paper's (2.2) convention, t = (cos th sin q, cos q, sin th sin q) in world coordinates, with
+///   their rates. Rest along +Z is theta = q = pi/2. 2-D: q = pi/2, q_dot = 0. theta is continuous
+///   (unwrapped): along the chain from the base, and in time from the previous step.
+/// - `joint_positions[j]`, j = 0..N: world position of joint j (j = 0 the base, j = N the tip), i.e.
+///   the backbone polyline r(s_j) of (2.2) at s_j = j d.
+/// - `films[k]`: the thick-film curvature sensor of segment k (thick_film.hpp).
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "tentacle/plant/chain/chain_model.hpp"
+#include "tentacle/plant/chain/thick_film.hpp"
+
+namespace tentacle {
+
+/// What the controllers and the phase logic command, held over one chain_step.
+struct ChainInput {
+  std::array<double, 2> torque{0.0, 0.0};  ///< commanded boundary torque tau per channel, N m
+                                           ///< ([0] theta, [1] q; 2-D uses [0] only)
+  std::vector<double> pressure;            ///< commanded gauge pressure per segment, Pa (size
+                                           ///< n_segments; clamped to [0, max_pressure]); 0 = released,
+                                           ///< spec.pneumatic.max_pressure = locked
+};
+
+/// An input of the right size, all zero.
+ChainInput make_chain_input(const ChainModel& model);
+
+/// One vertebra as the sensors see it.
+struct VertebraSample {
+  double s_start = 0.0;    ///< m
+  double s_end = 0.0;      ///< m
+  double theta = 0.0;      ///< rad, (2.2)
+  double q = 0.0;          ///< rad, (2.2)
+  double theta_dot = 0.0;  ///< rad/s
+  double q_dot = 0.0;      ///< rad/s
+};
+
+/// Counters of the last chain_step (for diagnostics and benchmarks).
+struct ChainStepStats {
+  int substeps = 0;        ///< substeps taken (including halved ones)
+  int iterations = 0;      ///< fixed-point iterations summed over substeps
+  int halvings = 0;        ///< substeps retried at half size
+  int stick_dofs = 0;      ///< DOFs in stick at the end of the step
+  int mode_switches = 0;   ///< stick <-> slip transitions accepted during the step
+  bool singular = false;   ///< some vertebra at the chart singularity sin q ~ 0 (theta undefined)
+};
+
+struct ChainData {
+  // ---- state ----
+  double time = 0.0;                 ///< s, advanced by chain_step
+  Eigen::VectorXd q;                 ///< joint angles (n_dof), rad, layout of chain_model.hpp
+  Eigen::VectorXd v;                 ///< joint rates (n_dof), rad/s
+  std::vector<double> pressure;      ///< actual segment pressure (n_segments), Pa
+  std::array<double, 2> current{0.0, 0.0};  ///< motor current per channel, A (kTendonMotor)
+  std::vector<std::uint8_t> stick;   ///< 1 if the DOF is held by static friction (n_dof)
+
+  // ---- outputs ----
+  std::vector<VertebraSample> vertebrae;        ///< (n_links)
+  std::vector<Eigen::Vector3d> joint_positions; ///< (n_links + 1), world, m
+  std::vector<ThickFilmReading> films;          ///< (n_segments)
+  std::vector<double> cable_tension;            ///< (n_cables), N, >= 0 (cables only pull)
+  std::array<double, 2> applied_torque{0.0, 0.0}; ///< kTipCouple: the couple applied; tendons: the
+                                                ///< tension difference times cable_radius, N m
+  ChainStepStats stats;
+
+  // ---- workspace (sized by make_chain_data; not part of the contract) ----
+  struct Work {
+    Eigen::VectorXd q0, v0, dv, dv_new, x, q_th, v_th, tau, armature, lambda, friction_static,
+        friction_kinetic, sign, warm;
+    Eigen::MatrixXd cable_jacobian;       ///< d(cable length)/d(q) (n_dof x n_cables)
+    std::vector<std::uint8_t> mode;       ///< per DOF: 0 free, 1 stick
+    std::vector<std::uint8_t> stick0;     ///< stick flags at the start of a substep
+    std::vector<double> pressure0;        ///< pressures at the start of a substep
+    std::array<double, 2> current0{0.0, 0.0};
+    std::vector<Eigen::Matrix3d> Xp, IAp; ///< planar ABA (n_dof)
+    std::vector<Eigen::Vector3d> vp, cp, pAp, ap, Up;
+    std::vector<Eigen::Matrix<double, 6, 6>> Xs, IAs;  ///< spatial ABA (n_dof)
+    std::vector<Eigen::Matrix<double, 6, 1>> vs, cs, pAs, as, Us;
+    std::vector<double> Dinv, u;
+    std::vector<Eigen::Matrix3d> R;       ///< base_R_frame of each DOF frame
+    std::vector<Eigen::Vector3d> p;       ///< base position of each DOF frame origin
+    std::vector<Eigen::Vector3d> omega;   ///< angular velocity of each DOF frame, base coords
+    Eigen::Vector3d tip_couple = Eigen::Vector3d::Zero();  ///< base coords
+  } work;
+};
+
+/// A data block for `model`, at rest in the straight configuration (all joint angles 0), pressures
+/// and currents 0, outputs filled.
+ChainData make_chain_data(const ChainModel& model);
+
+}  // namespace tentacle

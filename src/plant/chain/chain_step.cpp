@@ -1,0 +1,167 @@
+// chain_step: theta-method substeps solved by fixed-point iterations of the hybrid ABA
+// (the scheme and its reasons are in chain_step.hpp).
+#include "tentacle/plant/chain/chain_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "forces.hpp"
+#include "internal.hpp"
+
+namespace tentacle {
+namespace ci = chain_internal;
+
+namespace {
+
+double sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+// Pressure lag and motor current lag over h (exact exponentials), then friction limits per DOF.
+void advance_slow_states(const ChainModel& m, ChainData& d, double h, const ChainInput& u) {
+  const auto& pn = m.spec.pneumatic;
+  const double ap = -std::expm1(-h / pn.time_constant);
+  for (int k = 0; k < m.n_segments; ++k) {
+    const double cmd = std::clamp(u.pressure[k], 0.0, pn.max_pressure);
+    d.pressure[k] += (cmd - d.pressure[k]) * ap;
+  }
+  auto& w = d.work;
+  for (int k = 0; k < m.n_dof; ++k) {
+    const double p = d.pressure[m.segment_of[m.dof_joint[k]]];
+    const double normal = std::max(0.0, p * pn.piston_area - pn.spring_preload);
+    w.friction_static(k) = pn.mu_static * normal * pn.friction_radius;
+    w.friction_kinetic(k) = pn.mu_kinetic * normal * pn.friction_radius;
+  }
+  if (m.spec.actuator == ChainActuator::kTendonMotor) {
+    const double te = m.spec.motor.electrical_time_constant;
+    const double ai = te > 0.0 ? -std::expm1(-h / te) : 1.0;
+    for (int ch = 0; ch < 2; ++ch) d.current[ch] += (ci::current_command(m, u.torque[ch]) - d.current[ch]) * ai;
+  }
+}
+
+// Generalized forces at the theta point (w.q_th, w.v_th), except the rigid-body terms.
+void joint_forces(const ChainModel& m, ChainData& d, const ChainInput& u) {
+  auto& w = d.work;
+  w.tau = -(m.stiffness.array() * w.q_th.array() + m.damping.array() * w.v_th.array()).matrix();
+  w.tau.array() += w.armature.array() * w.x.array();  // modified-Newton correction (exact at the fixed point)
+  for (int k = 0; k < m.n_dof; ++k)
+    if (w.mode[k] == 0) w.tau(k) += w.sign(k) * w.friction_kinetic(k);
+  if (m.n_cables == 0) return;
+  ci::cable_jacobian(m, w.q_th, w.cable_jacobian);
+  std::array<double, 2> speed{0.0, 0.0};
+  for (int c = 0; c < m.n_cables; ++c)
+    if (m.cable_side[c] > 0) speed[m.cable_channel[c]] = -w.cable_jacobian.col(c).dot(w.v_th) / m.spec.motor.pulley_radius;
+  const std::array<double, 2> dT = ci::tension_difference(m, u.torque, d.current, speed);
+  ci::cable_tensions(m, dT, d.cable_tension);
+  for (int c = 0; c < m.n_cables; ++c) w.tau.noalias() -= d.cable_tension[c] * w.cable_jacobian.col(c);
+  d.applied_torque = {dT[0] * m.spec.tendon.cable_radius, dT[1] * m.spec.tendon.cable_radius};
+}
+
+// One substep of size h; false if the fixed point (or the friction active set) did not settle.
+template <class S>
+bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& u) {
+  auto& w = d.work;
+  const auto& it = m.spec.integrator;
+  const double th = it.theta;
+  w.armature = (th * h) * m.damping + (th * th * h * h) * m.stiffness;
+  // Friction modes at the start: stuck stays stuck, a joint at rest starts stuck, a moving one slips.
+  for (int k = 0; k < m.n_dof; ++k) {
+    w.sign(k) = 0.0;
+    w.mode[k] = 0;
+    if (!(w.friction_static(k) > 0.0)) continue;
+    if (d.stick[k] || w.v0(k) == 0.0) w.mode[k] = 1;
+    else w.sign(k) = -sgn(w.v0(k));
+  }
+  for (int k = 0; k < m.n_dof; ++k) w.dv(k) = w.mode[k] ? -w.v0(k) : h * w.warm(k);
+  const double vscale = 1.0 + w.v0.cwiseAbs().maxCoeff();
+  int switches = 0;
+  const int max_switches = 4 * m.n_dof + 8;
+  for (int iter = 1; iter <= it.max_iterations; ++iter) {
+    ++d.stats.iterations;
+    w.v_th = w.v0 + th * w.dv;
+    w.q_th = w.q0 + (th * h) * w.v_th;
+    w.x = w.dv / h;
+    ci::aba_kinematics<S>(m, w, w.q_th, w.v_th);
+    w.tip_couple = m.spec.actuator == ChainActuator::kTipCouple ? ci::tip_couple_base(m, w, u.torque) : Eigen::Vector3d::Zero();
+    if (m.spec.actuator == ChainActuator::kTipCouple) d.applied_torque = u.torque;
+    ci::aba_external<S>(m, w);
+    joint_forces(m, d, u);
+    for (int k = 0; k < m.n_dof; ++k)
+      if (w.mode[k]) w.x(k) = -w.v0(k) / h;
+    ci::aba_solve<S>(m, w, w.tau, w.armature, w.mode, w.x, w.lambda);
+    w.dv_new = h * w.x;
+    if (!w.dv_new.allFinite()) return false;
+    // Active set of stick/slip (velocity-level Coulomb friction with a static bound).
+    bool changed = false;
+    for (int k = 0; k < m.n_dof; ++k) {
+      if (!(w.friction_static(k) > 0.0)) continue;
+      if (w.mode[k] == 1 && std::abs(w.lambda(k)) > w.friction_static(k)) {
+        w.mode[k] = 0, w.sign(k) = sgn(w.lambda(k)), changed = true;
+      } else if (w.mode[k] == 0 && (w.v0(k) + w.dv_new(k)) * w.sign(k) >= 0.0) {
+        w.mode[k] = 1, w.dv_new(k) = -w.v0(k), changed = true;
+      }
+    }
+    if (changed && ++switches > max_switches) return false;
+    const double err = (w.dv_new - w.dv).cwiseAbs().maxCoeff();
+    w.dv = w.dv_new;
+    if (!changed && err <= it.tolerance * vscale) {
+      d.stats.mode_switches += switches;
+      return true;
+    }
+  }
+  return false;
+}
+
+template <class S>
+bool substep(const ChainModel& m, ChainData& d, double h, const ChainInput& u, int depth) {
+  auto& w = d.work;
+  w.q0 = d.q, w.v0 = d.v;
+  w.pressure0 = d.pressure;
+  w.current0 = d.current;
+  w.stick0 = d.stick;
+  advance_slow_states(m, d, h, u);
+  ++d.stats.substeps;
+  if (try_substep<S>(m, d, h, u)) {
+    d.v = w.v0 + w.dv;
+    d.q = w.q0 + h * (w.v0 + m.spec.integrator.theta * w.dv);
+    for (int k = 0; k < m.n_dof; ++k) {
+      d.stick[k] = w.mode[k];
+      if (!w.mode[k]) w.warm(k) = w.dv(k) / h;
+    }
+    d.time += h;
+    return true;
+  }
+  // Restore and retry as two half steps.
+  d.q = w.q0, d.v = w.v0;
+  d.pressure = w.pressure0;
+  d.current = w.current0;
+  d.stick = w.stick0;
+  w.warm.setZero();
+  if (depth >= m.spec.integrator.max_halvings) return false;
+  ++d.stats.halvings;
+  return substep<S>(m, d, 0.5 * h, u, depth + 1) && substep<S>(m, d, 0.5 * h, u, depth + 1);
+}
+
+}  // namespace
+
+ChainStatus chain_step(const ChainModel& m, ChainData& d, double dt, const ChainInput& u) {
+  if (!(dt > 0.0)) throw std::invalid_argument("chain_step: dt must be > 0, got " + std::to_string(dt));
+  if (static_cast<int>(u.pressure.size()) != m.n_segments)
+    throw std::invalid_argument("chain_step: expected " + std::to_string(m.n_segments) + " segment pressures, got " +
+                                std::to_string(u.pressure.size()));
+  d.stats = ChainStepStats{};
+  bool finite = std::isfinite(u.torque[0]) && std::isfinite(u.torque[1]) && d.q.allFinite() && d.v.allFinite();
+  for (double p : u.pressure) finite = finite && std::isfinite(p);
+  if (!finite) return ChainStatus::kNonFinite;
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / m.spec.integrator.max_substep - 1e-9)));
+  const double h = dt / n;
+  bool ok = true;
+  ci::with_space(m, [&](auto s) {
+    for (int i = 0; i < n && ok; ++i) ok = substep<decltype(s)>(m, d, h, u, 0);
+  });
+  ci::update_outputs(m, d, true);
+  d.stats.stick_dofs = static_cast<int>(std::count(d.stick.begin(), d.stick.end(), 1));
+  return ok ? ChainStatus::kOk : ChainStatus::kNotConverged;
+}
+
+}  // namespace tentacle
