@@ -20,7 +20,9 @@ namespace tentacle {
 
 /// How the commanded boundary torque (ChainInput::torque, N m per channel) reaches the arm.
 enum class ChainActuator {
-  kTipCouple,    ///< ideal couple on the last vertebra, exactly the PDE's EI omega_s(l) = tau (3.3)
+  kTipCouple,    ///< ideal couple on the last vertebra, the PDE's EI omega_s(l) = tau (3.3): tau_theta
+                 ///< about the tip vertebra's -Y axis, tau_q about its +X axis (= the (2.2) channel axes
+                 ///< e_q, -e_theta in 2-D and at rest; no chart singularity)
   kTendonIdeal,  ///< tendons with tension difference tau / cable_radius, no motor (ideal driver)
   kTendonMotor,  ///< tendons driven by the DC motor model below (the rig; default)
 };

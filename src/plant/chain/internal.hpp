@@ -15,8 +15,9 @@ decltype(auto) with_space(const ChainModel& m, F&& f) {
 }
 
 /// The ideal tip couple for channel torques tau (base coordinates), from the tip pose in w.R:
-/// C = tau_theta e_q - tau_q e_theta of the tip tangent (world), i.e. tau_theta about the axis that
-/// turns the tangent towards +theta, tau_q about the axis that turns it towards +q. 2-D: about -Y.
+/// tau_theta about the tip vertebra's -Y axis, tau_q about its +X axis (the axes that turn its
+/// tangent towards +theta / +q at the rest pose, exactly e_q and -e_theta of (2.2) in the planar
+/// case). A couple built from the (2.2) chart instead would be singular at sin q = 0.
 Eigen::Vector3d tip_couple_base(const ChainModel& m, const ChainData::Work& w, const std::array<double, 2>& tau);
 
 /// Recomputes kinematics at (data.q, data.v) and fills every output. unwrap_in_time: theta of each

@@ -32,13 +32,8 @@ void check_size(const char* what, Eigen::Index got, int expected) {
 namespace chain_internal {
 
 Eigen::Vector3d tip_couple_base(const ChainModel& m, const ChainData::Work& w, const std::array<double, 2>& tau) {
-  if (m.dimension == 2) return Eigen::Vector3d(0, -tau[0], 0);
-  const Eigen::Vector3d t = m.geometry.base_rotation * w.R[m.n_dof - 1].col(2);
-  const double sq = std::hypot(t.x(), t.z());
-  if (sq < 1e-12) return Eigen::Vector3d::Zero();  // chart singularity: the channels are undefined
-  const Eigen::Vector3d e_theta(-t.z() / sq, 0, t.x() / sq);
-  const Eigen::Vector3d e_q(t.x() * t.y() / sq, -sq, t.z() * t.y() / sq);
-  return m.geometry.base_rotation.transpose() * (tau[0] * e_q - tau[1] * e_theta);
+  // About the tip vertebra's own bending axes: -Y (theta), +X (q).
+  return w.R[m.n_dof - 1] * Eigen::Vector3d(tau[1], -tau[0], 0.0);
 }
 
 void update_outputs(const ChainModel& m, ChainData& d, bool unwrap_in_time) {
