@@ -24,6 +24,7 @@ ChainData settle_under_couple(const ChainModel& m, double tau, double seconds) {
 ChainSpec static_spec(int links) {
   ChainSpec s;
   s.links = links;
+  s.gap = 0.25 / links;  // a quarter spacing, so that fine chains stay valid
   s.actuator = ChainActuator::kTipCouple;
   s.joint_damping = 2.0;
   s.drag = 0.5;
@@ -87,6 +88,7 @@ struct ModeCheck {
 ModeCheck vibrate(int dim, bool gravity, int mode, int links = 24) {
   ChainSpec s;
   s.links = links;
+  s.gap = 0.25 / links;
   s.joint_damping = 0.0;
   s.actuator = ChainActuator::kTipCouple;
   s.integrator.max_substep = 5e-4;

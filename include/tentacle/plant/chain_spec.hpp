@@ -91,8 +91,10 @@ struct ChainSpec {
   // ---- mass ----
   double linear_density = 0.8;   ///< rho_b, vertebra mass = rho_b l / N (hardware lumped in), kg/m, > 0
   double vertebra_radius = 0.03; ///< outer radius of the (solid-cylinder) vertebra, m, > 0
-  double gap = 0.004;            ///< axial gap between neighbouring vertebrae at a joint, m, >= 0,
-                                 ///< < spacing; the body length is spacing - gap
+  double gap = 0.015;            ///< axial gap between neighbouring vertebra faces (the socket-pivot
+                                 ///< sits in it), m, >= 0 (> 0 with tendons), < spacing; the body length
+                                 ///< is spacing - gap. The faces touch at the bending angle
+                                 ///< 2 atan(gap / (2 vertebra_radius)) (0.49 rad: 11.8 rad/m)
   double tip_mass = 0.0;         ///< payload point mass at the tip, kg, >= 0
   // ---- springs and dampers (per joint, relative rotation of neighbouring vertebrae) ----
   double EI = 1.5;               ///< bending rigidity, N m^2; joint spring k = EI / spacing, > 0

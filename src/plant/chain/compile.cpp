@@ -23,6 +23,7 @@ ChainModel compile_chain(const ChainSpec& spec, const ChainGeometry& geometry) {
   m.n_segments = static_cast<int>(geometry.segments.size());
   m.spacing = geometry.length / spec.links;
   m.gravity_base = geometry.base_rotation.transpose() * geometry.gravity;
+  m.contact_angle = 2.0 * std::atan(spec.gap / (2.0 * spec.vertebra_radius));
 
   // Vertebra: solid cylinder of length d - gap, mass rho_b d, COM at mid-spacing.
   const double d_body = m.spacing - spec.gap, r = spec.vertebra_radius;

@@ -1,4 +1,5 @@
 // Outputs (vertebra angles per (2.2), joint positions, films), state setting, energy, data blocks.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -43,6 +44,7 @@ void update_outputs(const ChainModel& m, ChainData& d, bool unwrap_in_time) {
   const Eigen::Vector3d& pb = m.geometry.base_position;
   const int n = m.dofs_per_joint;
   d.stats.singular = false;
+  d.stats.face_contact = 0;
   double theta_prev = base_theta(m), theta_sum = theta_prev, rate_sum = 0.0;
   for (int i = 0; i < m.n_links; ++i) {
     const int k = i * n + n - 1;  // the vertebra's body frame
@@ -50,6 +52,8 @@ void update_outputs(const ChainModel& m, ChainData& d, bool unwrap_in_time) {
     vs.s_start = m.s_start[i];
     vs.s_end = m.s_end[i];
     d.joint_positions[i] = pb + rb * w.p[i * n];
+    const double c = i == 0 ? w.R[k](2, 2) : w.R[k].col(2).dot(w.R[k - n].col(2));
+    if (std::acos(std::clamp(c, -1.0, 1.0)) >= m.contact_angle) ++d.stats.face_contact;
     if (m.dimension == 2) {
       theta_sum += d.q(k);
       rate_sum += d.v(k);

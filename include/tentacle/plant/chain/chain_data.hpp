@@ -52,6 +52,8 @@ struct ChainStepStats {
   int stick_dofs = 0;      ///< DOFs in stick at the end of the step
   int mode_switches = 0;   ///< stick <-> slip transitions accepted during the step
   bool singular = false;   ///< some vertebra at the chart singularity sin q ~ 0 (theta undefined)
+  int face_contact = 0;    ///< joints bent beyond ChainModel::contact_angle at the end of the step:
+                           ///< the real vertebra faces would touch there (contact is not modelled)
 };
 
 struct ChainData {

@@ -63,6 +63,8 @@ struct ChainModel {
   Eigen::Vector3d vertebra_inertia = Eigen::Vector3d::Zero();  ///< principal moments about the COM
                                   ///< (x, y, z = axis), solid cylinder of length d - gap, kg m^2
   Eigen::Vector3d gravity_base = Eigen::Vector3d::Zero();      ///< base_rotation^T gravity, m/s^2
+  double contact_angle = 0.0;     ///< joint bending angle at which neighbouring faces touch,
+                                  ///< 2 atan(gap / (2 vertebra_radius)), rad (reported, not enforced)
 
   // ---- per DOF (size n_dof) ----
   std::vector<int> dof_joint;     ///< joint (= vertebra) index of each DOF
