@@ -157,6 +157,7 @@ Theorem2Design design_theorem2(const DistributedModel& m, int layout, const Cont
   d.gains.K1 = c.k1;
   d.gains.K2 = c.k2;
   d.gains.kappa_d = c.kappa_tip;
+  d.gains.source = c.film_segment;
   for (int ch = 0; ch < m.n_channels; ++ch) {
     if (c.tau_desired == TauDesired::kPde) {
       d.gains.tau_d[ch] = m.params[ch].EI * c.kappa_tip[ch];

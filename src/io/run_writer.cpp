@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "tentacle/io/scenario_yaml.hpp"
+#include "tentacle/scenario/enum_names.hpp"
 #include "tentacle/sim/monitor.hpp"
 
 namespace tentacle {
@@ -137,7 +138,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
         monitor.shape(model, data, shape);
         buf.clear();
         for (int i = 0; i < shape.rows(); ++i) {
-          fmt::format_to(std::back_inserter(buf), "{}", data.plant.t);
+          fmt::format_to(std::back_inserter(buf), "{}", data.t);
           for (int c = 0; c < 8; ++c) fmt::format_to(std::back_inserter(buf), ",{}", shape(i, c));
           buf.push_back('\n');
         }
@@ -156,8 +157,8 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
     if (opts.progress && (data.step & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (now - wall0 > std::chrono::seconds(2) && now - last_progress > std::chrono::milliseconds(500)) {
-        log << fmt::format("\rtentacle: t = {:.3f} / {:.3f} s ({:.0f}%)", data.plant.t, model.t_end,
-                           100.0 * data.plant.t / model.t_end)
+        log << fmt::format("\rtentacle: t = {:.3f} / {:.3f} s ({:.0f}%)", data.t, model.t_end,
+                           100.0 * data.t / model.t_end)
             << std::flush;
         last_progress = now;
         printed = true;
@@ -170,7 +171,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
 
   RunOutcome out;
   out.status = data.status;
-  out.t_end = data.plant.t;
+  out.t_end = data.t;
   out.steps = data.step;
   out.message = data.status == RunStatus::kFinished ? "ran to the end" : data.message;
   out.exit_code = data.status == RunStatus::kFinished ? 0 : 1;
@@ -208,7 +209,8 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
        {{"channels", nc},
         {"nodes", model.plant.n_nodes},
         {"dt", dt},
-        {"scheme", spec.integrator.scheme == IntegratorScheme::kArs222 ? "ars222" : "rk4"}}}};
+        {"plant", model.is_chain ? "chain" : "distributed"},
+        {"scheme", model.is_chain ? std::string("chain theta-method") : std::string(enum_name(spec.integrator.scheme))}}}};
   if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
   std::ofstream js(dir / "summary.json", std::ios::binary);
   if (!js) throw std::runtime_error("cannot write " + (dir / "summary.json").string());

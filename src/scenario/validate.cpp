@@ -1,6 +1,8 @@
 // validate(): the semantic rules of validate.hpp, grouped by section of the scenario file.
 #include "tentacle/scenario/validate.hpp"
 
+#include "tentacle/plant/chain/chain_from_spec.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -68,7 +70,15 @@ void check_segments(Diagnostics& d, const Context& c, const PlantSpec& p) {
 
 void check_plant(Diagnostics& d, const Context& c) {
   const PlantSpec& p = c.spec.plant;
-  if (p.kind == PlantKind::kChain) d.add("plant.kind", "chain", "the vertebra-chain plant is not available yet");
+  if (p.kind == PlantKind::kChain) {
+    // the chain's own rules (plant/chain/chain_model.hpp), once its pose vectors are usable
+    const Diagnostics pose = validate_chain_pose(p);
+    d.append(pose);
+    if (pose.ok() && c.l_ok && !p.segments.empty()) d.append(validate_chain(p.chain, chain_geometry(p)));
+    if (p.chain.links != p.vertebrae)
+      d.add("plant.vertebrae", std::to_string(p.vertebrae),
+            "must equal plant.chain.links = " + std::to_string(p.chain.links) + " (one vertebra per rigid link)");
+  }
   positive(d, "plant.length", p.length);
   if (p.dimension != 2 && p.dimension != 3) d.add("plant.dimension", std::to_string(p.dimension), "must be 2 or 3");
   if (p.c_sign != 1 && p.c_sign != -1) d.add("plant.c_sign", std::to_string(p.c_sign), "must be +1 or -1");
@@ -79,7 +89,6 @@ void check_plant(Diagnostics& d, const Context& c) {
   non_negative(d, "plant.area", p.area);
   if (p.nodes < 8 || p.nodes > 100000) d.add("plant.nodes", std::to_string(p.nodes), "must be in [8, 100000]");
   if (p.vertebrae < 1) d.add("plant.vertebrae", std::to_string(p.vertebrae), "must be >= 1");
-  if (p.chain.links < 1) d.add("plant.chain.links", std::to_string(p.chain.links), "must be >= 1");
   check_segments(d, c, p);
   const InitialShapeSpec& ini = p.initial;
   if (ini.kind == InitialShapeSpec::Kind::kMode && ini.mode < 1)
@@ -125,6 +134,8 @@ void check_sensors(Diagnostics& d, const Context& c) {
     d.add("sensors.tip_curvature.length", format_number(t.length),
           "must be in " + fmt_interval(0, c.l) + " (0 = one vertebra, plant.length / plant.vertebrae)");
   check_sampling(d, c, "sensors.tip_curvature.sampling", t.sampling);
+  non_negative(d, "sensors.film.rate_filter", c.spec.sensors.film.rate_filter);
+  check_sampling(d, c, "sensors.film.sampling", c.spec.sensors.film.sampling);
 }
 
 // timing continuous: the sensor the law reads must be exact and undelayed (spec §6).
@@ -158,8 +169,20 @@ void check_controller(Diagnostics& d, const Context& c, const std::string& prefi
   const bool t1 = k.kind == ControllerKind::kTheorem1, t2 = k.kind == ControllerKind::kTheorem2;
   if (t1 && !sensors.angle_network.enabled)
     d.add(prefix + ".kind", "theorem1", "needs sensors.angle_network.enabled = true (law (4.2) reads the network)");
-  if (t2 && !sensors.tip_curvature.enabled)
+  const bool chain = c.spec.plant.kind == PlantKind::kChain;
+  const int K = static_cast<int>(c.spec.plant.segments.size());
+  if (t2 && k.film_segment == 0 && !sensors.tip_curvature.enabled)
     d.add(prefix + ".kind", "theorem2", "needs sensors.tip_curvature.enabled = true (law (4.5) reads the tip curvature)");
+  if (k.film_segment < 0 || k.film_segment > K)
+    d.add(prefix + ".film_segment", std::to_string(k.film_segment),
+          "must be 0 (the tip curvature sensor) or a segment index in 1.." + std::to_string(K));
+  else if (k.film_segment > 0 && !chain)
+    d.add(prefix + ".film_segment", std::to_string(k.film_segment),
+          "thick-film sensors exist on the vertebra chain only (plant.kind = chain)");
+  if (chain && (t1 || t2) && k.timing == ControlTiming::kContinuous)
+    d.add(prefix + ".timing", "continuous",
+          "the vertebra chain runs its controller sampled (timing sampled): the continuous law is an idealisation "
+          "of the distributed plant's implicit integrator");
   if (k.timing == ControlTiming::kContinuous && (t1 || t2)) {
     if (t1) check_ideal(d, prefix + ".timing", "sensors.angle_network", sensors.angle_network.sampling);
     if (t2) check_ideal(d, prefix + ".timing", "sensors.tip_curvature", sensors.tip_curvature.sampling);
@@ -219,6 +242,11 @@ void check_phases(Diagnostics& d, const Context& c) {
     const PhaseSpec& ph = phases[i];
     if (positive(d, p + ".duration", ph.duration)) multiple_of_dt(d, p + ".duration", ph.duration, c.dt, c.dt_ok, 1);
     check_locked(d, p + ".locked", ph.locked, K);
+    if (!ph.pressure.empty() && static_cast<int>(ph.pressure.size()) != K)
+      d.add(p + ".pressure", list_text(ph.pressure),
+            "must be empty or give one pressure per segment (" + std::to_string(K) + ")");
+    for (std::size_t j = 0; j < ph.pressure.size(); ++j)
+      non_negative(d, p + ".pressure[" + std::to_string(j) + "]", ph.pressure[j]);
     check_torque(d, p + ".torque", ph.torque);
     check_controller(d, c, p + ".controller", ph.controller);
   }

@@ -5,11 +5,16 @@
 #include <numbers>
 
 #include "tentacle/kinematics/backbone.hpp"
+#include "tentacle/plant/chain/chain_step.hpp"
 
 namespace tentacle {
 
 namespace {
 constexpr const char* kCh[2] = {"theta", "q"};
+}  // namespace
+
+namespace {
+ChainData d_template(const Model& m) { return make_chain_data(m.chain); }
 }  // namespace
 
 Monitor::Monitor(const Model& m) {
@@ -26,6 +31,16 @@ Monitor::Monitor(const Model& m) {
   auto per_ch = [&](const std::string& base) {
     for (int ch = 0; ch < n_channels_; ++ch) names_.push_back(base + "_" + kCh[ch]);
   };
+  chain_ = m.is_chain;
+  if (chain_) {
+    per_ch("tau_cmd");
+    per_ch("current");
+    for (int f = 0; f < m.n_films; ++f)
+      for (const char* c : {"_kappa", "_kappa_rate", "_true", "_counts"}) names_.push_back("film" + std::to_string(f) + c);
+    for (int k = 0; k < m.chain.n_segments; ++k) names_.push_back("pressure" + std::to_string(k));
+    names_.push_back("stick_dofs");
+    scratch_chain_ = d_template(m);
+  }
   if (network_) {
     per_ch("wsv");
     per_ch("wsv_rate");
@@ -66,28 +81,55 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
   std::size_t k = 0;
   auto put = [&](double v) { row[k++] = v; };
   auto skip = [&]() { present[k] = 0; row[k++] = 0.0; };
-  const Eigen::VectorXd& wq = d.plant.w[1];  // pi/2 everywhere in a planar run
-  kinematics::backbone(P.s, d.plant.w[0], wq, kinematics::Vec3::Zero(), r_);
-  put(d.plant.t);
+  put(d.t);
   put(d.phase);
-  put(d.plant.tau[0]);
-  put(d.plant.tau[1]);
-  put(r_(N, 0));
-  put(r_(N, 1));
-  put(r_(N, 2));
-  for (int ch = 0; ch < 2; ++ch) {
-    const auto& w = d.plant.w[ch];
-    put((3.0 * w(N) - 4.0 * w(N - 1) + w(N - 2)) / (2.0 * P.ds));
+  const Channels tau = applied_torque(m, d);
+  put(tau[0]);
+  put(tau[1]);
+  if (chain_) {
+    // the chain: tip joint, last joint's bend over one spacing, energy of the multibody model
+    const int L = m.chain.n_links;
+    const Eigen::Vector3d& tip = d.chain.joint_positions.back();
+    put(tip.x());
+    put(tip.y());
+    put(tip.z());
+    for (int ch = 0; ch < 2; ++ch) put((d.chain_w[ch](L - 1) - d.chain_w[ch](L - 2)) / m.chain.spacing);
+    put(d.chain_w[0](L - 1));
+    put(d.chain_w[1](L - 1));
+    scratch_chain_ = d.chain;  // chain_energy needs a workspace; same sizes: no allocation after the first copy
+    put(chain_energy(m.chain, scratch_chain_).total());
+  } else {
+    kinematics::backbone(P.s, d.plant.w[0], d.plant.w[1], kinematics::Vec3::Zero(), r_);  // q = pi/2 when planar
+    put(r_(N, 0));
+    put(r_(N, 1));
+    put(r_(N, 2));
+    for (int ch = 0; ch < 2; ++ch) {
+      const auto& w = d.plant.w[ch];
+      put((3.0 * w(N) - 4.0 * w(N - 1) + w(N - 2)) / (2.0 * P.ds));
+    }
+    put(d.plant.w[0](N));
+    put(d.plant.w[1](N));
+    put(energy(P, d.plant, d.plant.tau));
   }
-  put(d.plant.w[0](N));
-  put(d.plant.w[1](N));
-  put(energy(P, d.plant, d.plant.tau));
+  if (chain_) {
+    for (int ch = 0; ch < n_channels_; ++ch) put(d.plant.tau[ch]);
+    for (int ch = 0; ch < n_channels_; ++ch) put(d.chain.current[ch]);
+    for (int f = 0; f < m.n_films; ++f) {
+      const auto& film = d.chain.films[static_cast<std::size_t>(f)];
+      put(d.readings.film_kappa[f]);
+      put(d.readings.film_kappa_rate[f]);
+      put(film.curvature);
+      put(static_cast<double>(film.counts));
+    }
+    for (int k = 0; k < m.chain.n_segments; ++k) put(d.chain.pressure[static_cast<std::size_t>(k)]);
+    put(d.chain.stats.stick_dofs);
+  }
   // angle network
   Channels wsv{0, 0}, wsv_rate{0, 0}, kappa_hat{0, 0};
   if (network_) {
     for (int ch = 0; ch < n_channels_; ++ch) {
-      wsv[ch] = ph.network.wsv.dot(d.plant.w[ch]);
-      wsv_rate[ch] = ph.network.wsv.dot(d.plant.v[ch]);
+      wsv[ch] = ph.network.wsv.dot(sample_angles(m, d, ch));
+      wsv_rate[ch] = ph.network.wsv.dot(sample_rates(m, d, ch));
     }
     for (int ch = 0; ch < n_channels_; ++ch) put(wsv[ch]);
     for (int ch = 0; ch < n_channels_; ++ch) put(wsv_rate[ch]);
@@ -140,16 +182,18 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
           skip();
           continue;
         }
-        const double e = des->t2.gains.kappa_d[ch] - d.readings.kappa_m[ch];
-        if (part == 0) x[ch] = e, put(e);
-        else xd[ch] = -d.readings.kappa_m_rate[ch], put(xd[ch]);
+        const int src = des->t2.gains.source;
+        const double km = src > 0 ? d.readings.film_kappa[src - 1] : d.readings.kappa_m[ch];
+        const double kr = src > 0 ? d.readings.film_kappa_rate[src - 1] : d.readings.kappa_m_rate[ch];
+        if (part == 0) x[ch] = des->t2.gains.kappa_d[ch] - km, put(x[ch]);
+        else xd[ch] = -kr, put(xd[ch]);
       }
   if (any_t1_ || any_t2_) {
     // eta (3.39) and the diagonal shape Jacobian (A1.2), d h~ / d omega~ by a uniform shift
     const PlantLayout& lay = P.layouts[d.plant.layout];
     const double la = lay.all_locked ? 0.0 : P.spec.length - (lay.neumann_left ? 0.0 : P.s(lay.first_free - 1));
     Channels dh{0, 0};
-    if (P.spec.gravity != GravityModel::kOff && (t1 || t2)) {
+    if (P.spec.gravity != GravityModel::kOff && (t1 || t2) && !chain_) {
       const double delta = 1e-6;
       scratch_.w = d.plant.w;
       compute_gravity(P, scratch_);
@@ -169,8 +213,7 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
           skip();
           continue;
         }
-        const double err = t1 ? kappa_hat[ch] - des->t1.kappa_target[ch]
-                              : d.readings.kappa_m[ch] - des->t2.gains.kappa_d[ch];
+        const double err = t1 ? kappa_hat[ch] - des->t1.kappa_target[ch] : -x[ch];
         if (part == 0) put(0.5 * err * err);
         else put(-err * la / P.params[ch].EI * (P.sigma_c * P.params[ch].c + dh[ch]));
       }
@@ -197,6 +240,21 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
 
 void Monitor::shape(const Model& m, const Data& d, Eigen::Matrix<double, Eigen::Dynamic, 8>& out) {
   const auto& P = m.plant;
+  if (chain_) {  // one row per joint j = 0..N: the vertebra above it (the last one at the tip)
+    const int L = m.chain.n_links;
+    out.resize(L + 1, 8);
+    for (int j = 0; j <= L; ++j) {
+      const int v = std::min(j, L - 1);
+      const Eigen::Vector3d& r = d.chain.joint_positions[static_cast<std::size_t>(j)];
+      out(j, 0) = j * m.chain.spacing;
+      out(j, 1) = d.chain_w[0](v);
+      out(j, 2) = d.chain_w[1](v);
+      out.block<1, 3>(j, 3) = r.transpose();
+      out(j, 6) = v > 0 ? (d.chain_w[0](v) - d.chain_w[0](v - 1)) / m.chain.spacing : 0.0;
+      out(j, 7) = v > 0 ? (d.chain_w[1](v) - d.chain_w[1](v - 1)) / m.chain.spacing : 0.0;
+    }
+    return;
+  }
   out.resize(P.n_nodes, 8);
   kinematics::backbone(P.s, d.plant.w[0], d.plant.w[1], kinematics::Vec3::Zero(), r_);
   out.col(0) = P.s;

@@ -1,5 +1,9 @@
 #include "tentacle/sim/simulation.hpp"
 
+#include "pipeline.hpp"
+#include "tentacle/plant/chain/chain_from_spec.hpp"
+#include "tentacle/plant/chain/chain_step.hpp"
+
 #include <cmath>
 #include <set>
 
@@ -30,6 +34,7 @@ const char* to_string(RunStatus s) {
     case RunStatus::kNonFinite: return "non_finite";
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kDesignFailed: return "design_failed";
+    case RunStatus::kSolverFailed: return "solver_failed";
   }
   return "unknown";
 }
@@ -53,15 +58,24 @@ Model compile(const ScenarioSpec& spec) {
     }
   }
   m.plant = compile_distributed(spec.plant, spec.integrator, patterns);
-  m.basis.kind = BackboneBasis::Kind::kNodes;
-  m.basis.s = m.plant.s;
+  m.is_chain = spec.plant.kind == PlantKind::kChain;
+  if (m.is_chain) {
+    m.chain = compile_chain(spec.plant.chain, chain_geometry(spec.plant));
+    m.n_films = m.chain.n_segments;
+    m.basis.kind = BackboneBasis::Kind::kSpans;
+    m.basis.start = Eigen::Map<const Eigen::VectorXd>(m.chain.s_start.data(), m.chain.n_links);
+    m.basis.end = Eigen::Map<const Eigen::VectorXd>(m.chain.s_end.data(), m.chain.n_links);
+  } else {
+    m.basis.kind = BackboneBasis::Kind::kNodes;
+    m.basis.s = m.plant.s;
+  }
   const double l = spec.plant.length, dt = spec.integrator.dt;
   m.has_network = spec.sensors.angle_network.enabled;
   m.has_tip = spec.sensors.tip_curvature.enabled;
   m.n_sensors = m.has_network ? static_cast<int>(spec.sensors.angle_network.positions.size()) : 0;
   if (m.has_tip) {
     const double Ls = spec.sensors.tip_curvature.length > 0 ? spec.sensors.tip_curvature.length
-                                                            : l / spec.plant.vertebrae;
+                                                            : l / spec.plant.vertebrae;  // one vertebra
     m.tip = compile_tip_curvature(Ls, m.basis, l);
     m.tip_row = make_sparse_row(m.tip.P);
   }
@@ -111,48 +125,6 @@ Model compile(const ScenarioSpec& spec) {
 
 namespace {
 
-// exact readings of the current state through the phase's functionals, then the sampling banks
-void sense(const Model& m, Data& d) {
-  const PhaseModel& ph = m.phases[d.phase];
-  const int nc = m.plant.n_channels;
-  std::size_t k = 0;
-  for (int ch = 0; ch < nc; ++ch)
-    for (int i = 0; i < m.n_sensors; ++i) {
-      d.exact.y[ch](i) = ph.network_rows[i].dot(d.plant.w[ch]);
-      d.buffer[k++] = d.exact.y[ch](i);
-    }
-  for (int ch = 0; ch < nc; ++ch)
-    for (int i = 0; i < m.n_sensors; ++i) {
-      d.exact.y_rate[ch](i) = ph.network_rows[i].dot(d.plant.v[ch]);
-      d.buffer[k++] = d.exact.y_rate[ch](i);
-    }
-  if (m.n_sensors > 0) d.network_bank.update(d.step, d.buffer.data(), d.rng);
-  if (m.has_tip) {
-    for (int ch = 0; ch < nc; ++ch) {
-      d.exact.kappa_m[ch] = m.tip_row.dot(d.plant.w[ch]);
-      d.exact.kappa_m_rate[ch] = m.tip_row.dot(d.plant.v[ch]);
-      d.buffer[ch] = d.exact.kappa_m[ch];
-      d.buffer[nc + ch] = d.exact.kappa_m_rate[ch];
-    }
-    d.tip_bank.update(d.step, d.buffer.data(), d.rng);
-  }
-  // delivered readings
-  d.exact.t = d.readings.t = d.plant.t;
-  k = 0;
-  const auto& held = d.network_bank.held();
-  for (int ch = 0; ch < nc; ++ch)
-    for (int i = 0; i < m.n_sensors; ++i) d.readings.y[ch](i) = held[k++];
-  for (int ch = 0; ch < nc; ++ch)
-    for (int i = 0; i < m.n_sensors; ++i) d.readings.y_rate[ch](i) = held[k++];
-  if (m.has_tip) {
-    const auto& th = d.tip_bank.held();
-    for (int ch = 0; ch < nc; ++ch) {
-      d.readings.kappa_m[ch] = th[ch];
-      d.readings.kappa_m_rate[ch] = th[nc + ch];
-    }
-  }
-}
-
 // the continuous law tau = offset + sum dy_i y_i + ... composed with the sensor functionals: a . w + b . v
 void compose_feedback(const Model& m, Data& d, const PhaseModel& ph) {
   for (int ch = 0; ch < m.plant.n_channels; ++ch) {
@@ -175,21 +147,33 @@ void compose_feedback(const Model& m, Data& d, const PhaseModel& ph) {
 void fail(Data& d, RunStatus s, std::string msg) {
   d.status = s;
   d.message = std::move(msg);
-  d.t_fail = d.plant.t;
+  d.t_fail = d.t;
 }
 
-// switches layout, designs the controller, declares a continuous law
+// The state as the design model's nodes see it: the distributed plant's own angles, or the chain's
+// vertebra angles sampled at the nodes (the vertebra holding each node; the proximal one at a joint).
+std::array<Eigen::VectorXd, 2> design_state(const Model& m, const Data& d) {
+  if (!m.is_chain) return d.plant.w;
+  std::array<Eigen::VectorXd, 2> w = d.plant.w;
+  for (int ch = 0; ch < m.plant.n_channels; ++ch)
+    for (int i = 0; i < m.plant.n_nodes; ++i) w[ch](i) = point_weights(m.basis, m.plant.s(i)).dot(d.chain_w[ch]);
+  return w;
+}
+
+// switches layout and pressures, designs the controller, declares a continuous law
 void begin_phase(const Model& m, Data& d, int p) {
   d.phase = p;
   const PhaseModel& ph = m.phases[p];
   set_layout(m.plant, d.plant, ph.layout);
+  if (m.is_chain) d.chain_input.pressure = phase_pressures(m.spec.plant, ph.spec);
   d.controller.reset();
   d.continuous = false;
   PhaseDesign design;
   const ControllerSpec& c = ph.spec.controller;
   design.kind = c.kind;
+  const std::array<Eigen::VectorXd, 2> w_now = design_state(m, d);
   if (c.kind == ControllerKind::kTheorem1) {
-    design.t1 = design_theorem1(m.plant, ph.layout, ph.network, c, d.plant.w);
+    design.t1 = design_theorem1(m.plant, ph.layout, ph.network, c, w_now);
     if (!design.t1.ok) {
       d.designs.push_back(design);
       fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t1.message);
@@ -197,7 +181,7 @@ void begin_phase(const Model& m, Data& d, int p) {
     }
     d.controller = std::make_unique<Theorem1Controller>(design.t1.gains);
   } else if (c.kind == ControllerKind::kTheorem2) {
-    design.t2 = design_theorem2(m.plant, ph.layout, c, d.plant.w);
+    design.t2 = design_theorem2(m.plant, ph.layout, c, w_now);
     if (!design.t2.ok) {
       d.designs.push_back(design);
       fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t2.message);
@@ -246,6 +230,27 @@ Channels initial_torque(const Model& m, Data& d) {
   return tau;
 }
 
+// one chain step under the held command; the chain's own status mapped to the run's
+RunStatus step_chain(const Model& m, Data& d, const Channels& tau) {
+  d.chain_input.torque = {tau[0], tau[1]};
+  const ChainStatus cs = chain_step(m.chain, d.chain, m.spec.integrator.dt, d.chain_input);
+  internal::refresh_chain_samples(m, d);
+  const double t = static_cast<double>(d.step + 1) * m.spec.integrator.dt;
+  if (cs == ChainStatus::kNotConverged)
+    return fail(d, RunStatus::kSolverFailed,
+                "the chain's implicit step did not converge even at the smallest substep at t = " + format_number(t) + " s"),
+           d.status;
+  if (cs == ChainStatus::kNonFinite)
+    return fail(d, RunStatus::kNonFinite, "non-finite chain state or input at t = " + format_number(t) + " s"), d.status;
+  const double wmax = std::max(d.chain_w[0].cwiseAbs().maxCoeff(), d.chain_w[1].cwiseAbs().maxCoeff());
+  if (!std::isfinite(wmax)) return fail(d, RunStatus::kNonFinite, "non-finite vertebra angle at t = " + format_number(t) + " s"), d.status;
+  if (wmax > m.plant.max_angle)
+    return fail(d, RunStatus::kDiverged, "an angle exceeded integrator.max_angle = " + format_number(m.plant.max_angle) +
+                                             " rad at t = " + format_number(t) + " s"),
+           d.status;
+  return RunStatus::kRunning;
+}
+
 }  // namespace
 
 Data make_data(const Model& m) {
@@ -261,12 +266,27 @@ Data make_data(const Model& m) {
     d.fb_a[ch] = Eigen::VectorXd::Zero(m.plant.n_nodes);
     d.fb_b[ch] = Eigen::VectorXd::Zero(m.plant.n_nodes);
   }
-  d.network_bank.configure(m.spec.sensors.angle_network.sampling, nc * m.n_sensors, nc * m.n_sensors, m.spec.integrator.dt);
-  d.tip_bank.configure(m.spec.sensors.tip_curvature.sampling, nc, nc, m.spec.integrator.dt);
-  d.buffer.assign(std::max(2 * nc * m.n_sensors, 2 * nc), 0.0);
+  if (m.is_chain) {
+    d.chain = make_chain_data(m.chain);
+    d.chain_input = make_chain_input(m.chain);
+    for (int ch = 0; ch < 2; ++ch) {
+      d.chain_w[ch] = Eigen::VectorXd::Zero(m.chain.n_links);
+      d.chain_v[ch] = Eigen::VectorXd::Zero(m.chain.n_links);
+    }
+    internal::refresh_chain_samples(m, d);
+    for (auto* r : {&d.exact, &d.readings}) {
+      r->film_kappa.assign(m.n_films, 0.0);
+      r->film_kappa_rate.assign(m.n_films, 0.0);
+    }
+  }
+  const double dt = m.spec.integrator.dt;
+  d.network_bank.configure(m.spec.sensors.angle_network.sampling, nc * m.n_sensors, nc * m.n_sensors, dt);
+  d.tip_bank.configure(m.spec.sensors.tip_curvature.sampling, nc, nc, dt);
+  d.film_bank.configure(m.spec.sensors.film.sampling, m.n_films, 0, dt);
+  d.buffer.assign(std::max({2 * nc * m.n_sensors, 2 * nc, m.n_films}), 0.0);
   begin_phase(m, d, 0);
   if (d.status == RunStatus::kRunning) {
-    sense(m, d);
+    internal::sense(m, d);
     d.plant.tau = initial_torque(m, d);
   }
   return d;
@@ -282,9 +302,10 @@ RunStatus step(const Model& m, Data& d) {
     }
     begin_phase(m, d, d.phase + 1);
     if (d.status != RunStatus::kRunning) return d.status;
-    sense(m, d);  // the new phase's sensing domain
+    internal::sense(m, d);  // the new phase's sensing domain
   }
   const PhaseModel& ph = m.phases[d.phase];
+  const double dt = m.spec.integrator.dt;
   // 2. control, on the readings of the current state (taken at the end of the previous step)
   BoundaryTorque u;
   if (!d.controller) {
@@ -297,22 +318,37 @@ RunStatus step(const Model& m, Data& d) {
   } else {
     if ((d.step - ph.first_step) % ph.control_period_steps == 0) {
       d.controller->compute(d.readings, d.tau_cmd);
-      apply_limits(ph.spec.controller, ph.control_period_steps * m.spec.integrator.dt, d);
+      apply_limits(ph.spec.controller, ph.control_period_steps * dt, d);
     }
     u.offset = d.tau_cmd;
   }
-  // 3. integrate, 4. sense the new state
-  const PlantStatus ps = step_distributed(m.plant, d.plant, u);
-  ++d.step;
-  d.plant.t = static_cast<double>(d.step) * m.spec.integrator.dt;  // no drift from repeated additions
-  if (ps == PlantStatus::kOk) sense(m, d);
-  if (ps == PlantStatus::kNonFinite)
-    fail(d, RunStatus::kNonFinite, "non-finite state or torque at t = " + format_number(d.plant.t) + " s");
-  else if (ps == PlantStatus::kDiverged)
-    fail(d, RunStatus::kDiverged, "an angle exceeded integrator.max_angle = " + format_number(m.plant.max_angle) +
-                                      " rad at t = " + format_number(d.plant.t) + " s");
-  else if (d.step >= m.total_steps)
-    d.status = RunStatus::kFinished;
+  // 3. integrate the plant, 4. sense the new state
+  if (m.is_chain) {
+    Channels tau = u.offset;
+    if (u.schedule != nullptr)
+      for (int ch = 0; ch < 2; ++ch) tau[ch] = ph.schedule.eval(ch, d.t - ph.t_start);  // held over the step
+    d.plant.tau = tau;  // the command
+    const RunStatus rs = step_chain(m, d, tau);
+    ++d.step;
+    d.t = static_cast<double>(d.step) * dt;
+    if (rs != RunStatus::kRunning) return d.status;
+    internal::sense(m, d);
+  } else {
+    const PlantStatus ps = step_distributed(m.plant, d.plant, u);
+    ++d.step;
+    d.t = d.plant.t = static_cast<double>(d.step) * dt;  // no drift from repeated additions
+    if (ps == PlantStatus::kNonFinite) {
+      fail(d, RunStatus::kNonFinite, "non-finite state or torque at t = " + format_number(d.t) + " s");
+      return d.status;
+    }
+    if (ps == PlantStatus::kDiverged) {
+      fail(d, RunStatus::kDiverged, "an angle exceeded integrator.max_angle = " + format_number(m.plant.max_angle) +
+                                        " rad at t = " + format_number(d.t) + " s");
+      return d.status;
+    }
+    internal::sense(m, d);
+  }
+  if (d.step >= m.total_steps) d.status = RunStatus::kFinished;
   return d.status;
 }
 

@@ -37,10 +37,14 @@ TEST(Validate, NonFiniteNumbersAreReportedOnceAsMustBeFinite) {
             "phases[0].controller.k1[0] = -inf: must be finite\n");
 }
 
-TEST(Validate, PlantKindChainIsNotAvailableYet) {
+TEST(Validate, PlantKindChainRunsTheChainsOwnRules) {
   ScenarioSpec s = base_spec();
   s.plant.kind = PlantKind::kChain;
-  EXPECT_EQ(problems(s), "plant.kind = chain: the vertebra-chain plant is not available yet\n");
+  EXPECT_EQ(problems(s), "");  // the default rig is valid
+  s.plant.chain.links = 1;
+  s.plant.vertebrae = 1;
+  const std::string p = problems(s);
+  EXPECT_NE(p.find("plant.chain.links = 1: must be >= 2"), std::string::npos) << p;
 }
 
 TEST(Validate, SegmentEndsMustLieOnGridNodes) {

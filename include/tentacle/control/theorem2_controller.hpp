@@ -13,6 +13,8 @@ struct Theorem2Gains {
   Channels kappa_d{0.0, 0.0};           ///< desired tip curvature kappa_d(l), rad/m
   Channels tau_d{0.0, 0.0};             ///< N m
   int n_channels = 1;
+  int source = 0;                       ///< 0: the tip curvature sensor; k >= 1: the thick-film sensor of segment k
+                                        ///< (theta channel only; the film measures kappa_theta, paper Section 6)
 };
 
 class Theorem2Controller final : public Controller {

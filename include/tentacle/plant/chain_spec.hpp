@@ -16,6 +16,8 @@
 /// experiment's curvatures 1.4 and -2.25 rad/m well inside the motor's current limit, and (iii) a
 /// locked segment holds the moment change of the experiment's Step 2 (EI * 3.65 rad/m = 5.5 N m).
 
+#include <vector>
+
 namespace tentacle {
 
 /// How the commanded boundary torque (ChainInput::torque, N m per channel) reaches the arm.
@@ -114,6 +116,12 @@ struct ChainSpec {
   ChainMotorSpec motor;
   ChainThickFilmSpec film;
   ChainIntegratorSpec integrator;
+  // ---- pose (scenario keys plant.chain.*; the distributed plant is always clamped vertical at the origin) ----
+  std::vector<double> gravity_direction{0.0, 0.0, -1.0};  ///< world direction of gravity (3, non-zero), scaled to
+                                                          ///< plant.g; plant.gravity = off switches it off
+  std::vector<double> base_position{0.0, 0.0, 0.0};       ///< world position of the base joint (3), m
+  std::vector<double> base_rotation{0.0, 0.0, 0.0};       ///< world_R_base as a rotation vector (3), rad
+                                                          ///< (2-D: a rotation about Y only)
 
   bool operator==(const ChainSpec&) const = default;  ///< field-by-field, exact
 };

@@ -75,6 +75,12 @@ template <> struct EnumNames<TauDesired> {
   static constexpr auto table =
       detail::enum_table(std::pair{TauDesired::kPde, "pde"}, std::pair{TauDesired::kReduced, "reduced"});
 };
+template <> struct EnumNames<ChainActuator> {
+  static constexpr auto table = detail::enum_table(std::pair{ChainActuator::kTipCouple, "tip_couple"},
+                                                   std::pair{ChainActuator::kTendonIdeal, "tendon_ideal"},
+                                                   std::pair{ChainActuator::kTendonMotor, "tendon_motor"});
+};
+
 template <> struct EnumNames<ControlTiming> {
   static constexpr auto table = detail::enum_table(std::pair{ControlTiming::kSampled, "sampled"},
                                                    std::pair{ControlTiming::kContinuous, "continuous"});

@@ -122,9 +122,19 @@ struct TipCurvatureSpec {
   bool operator==(const TipCurvatureSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
+/// The thick-film curvature sensors of the vertebra chain (one per segment, plant/chain/thick_film.hpp; the
+/// film parameters are plant.chain.film). Their rate reading is not measured: it is the backward difference of
+/// successive delivered readings, low-pass filtered with time constant rate_filter (s; 0 = unfiltered).
+struct FilmSensorSpec {
+  double rate_filter = 0.01;
+  SamplingSpec sampling;
+  bool operator==(const FilmSensorSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
+};
+
 struct SensorsSpec {
   AngleNetworkSpec angle_network;
   TipCurvatureSpec tip_curvature;
+  FilmSensorSpec film;
 
   bool operator==(const SensorsSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
@@ -167,6 +177,8 @@ struct ControllerSpec {
   NetworkDomain network = NetworkDomain::kActive;
   Channels kappa_tip{0.0, 0.0}; ///< Theorem 2: kappa_d(l), rad/m
   TauDesired tau_desired = TauDesired::kPde;
+  int film_segment = 0;         ///< Theorem 2 reads: 0 the tip curvature sensor; k >= 1 the thick-film sensor on
+                                ///< segment k (vertebra chain only; the experiment of Section 6)
   ControlTiming timing = ControlTiming::kSampled;
   double rate_hz = 1000.0;      ///< kSampled: control rate; 1/rate a multiple of dt
   double torque_limit = 0.0;    ///< |tau| <= limit per channel, N m; 0 = off
@@ -197,6 +209,9 @@ struct PhaseSpec {
   std::string name;
   double duration = 4.0;        ///< s, > 0, a multiple of dt
   std::vector<int> locked;      ///< 1-based segment indices locked during the phase (spec §3.3)
+  /// Chain plant: commanded pneumatic gauge pressure per segment, Pa (empty: plant.chain.pneumatic.max_pressure
+  /// on the locked segments, 0 elsewhere). The design model (controller design) uses `locked`.
+  std::vector<double> pressure;
   TorqueScheduleSpec torque;    ///< used when controller.kind == kNone
   ControllerSpec controller;    ///< the scenario-level controller with this phase's overrides merged
 

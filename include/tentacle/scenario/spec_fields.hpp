@@ -45,9 +45,77 @@ void describe(V& v, S& p) {
   v.value("q", p.q);
 }
 
+template <class V, SpecOf<ChainPneumaticSpec> S>
+void describe(V& v, S& p) {
+  v.value("time_constant", p.time_constant);
+  v.value("max_pressure", p.max_pressure);
+  v.value("piston_area", p.piston_area);
+  v.value("spring_preload", p.spring_preload);
+  v.value("friction_radius", p.friction_radius);
+  v.value("mu_static", p.mu_static);
+  v.value("mu_kinetic", p.mu_kinetic);
+}
+
+template <class V, SpecOf<ChainTendonSpec> S>
+void describe(V& v, S& p) {
+  v.value("cable_radius", p.cable_radius);
+  v.value("pretension", p.pretension);
+}
+
+template <class V, SpecOf<ChainMotorSpec> S>
+void describe(V& v, S& p) {
+  v.value("torque_constant", p.torque_constant);
+  v.value("gear_ratio", p.gear_ratio);
+  v.value("pulley_radius", p.pulley_radius);
+  v.value("current_limit", p.current_limit);
+  v.value("electrical_time_constant", p.electrical_time_constant);
+  v.value("coulomb_friction", p.coulomb_friction);
+  v.value("viscous_friction", p.viscous_friction);
+  v.value("friction_velocity", p.friction_velocity);
+}
+
+template <class V, SpecOf<ChainThickFilmSpec> S>
+void describe(V& v, S& p) {
+  v.value("length", p.length);
+  v.value("r0", p.r0);
+  v.value("beta", p.beta);
+  v.value("excitation", p.excitation);
+  v.value("gain", p.gain);
+  v.value("adc_range", p.adc_range);
+  v.value("adc_bits", p.adc_bits);
+}
+
+template <class V, SpecOf<ChainIntegratorSpec> S>
+void describe(V& v, S& p) {
+  v.value("theta", p.theta);
+  v.value("max_substep", p.max_substep);
+  v.value("max_iterations", p.max_iterations);
+  v.value("tolerance", p.tolerance);
+  v.value("max_halvings", p.max_halvings);
+}
+
 template <class V, SpecOf<ChainSpec> S>
 void describe(V& v, S& p) {
   v.value("links", p.links);
+  v.value("joint_dofs", p.joint_dofs);
+  v.value("linear_density", p.linear_density);
+  v.value("vertebra_radius", p.vertebra_radius);
+  v.value("gap", p.gap);
+  v.value("tip_mass", p.tip_mass);
+  v.value("EI", p.EI);
+  v.value("joint_stiffness", p.joint_stiffness);
+  v.value("GJ", p.GJ);
+  v.value("joint_damping", p.joint_damping);
+  v.value("drag", p.drag);
+  v.value("actuator", p.actuator);
+  v.section("pneumatic", p.pneumatic);
+  v.section("tendon", p.tendon);
+  v.section("motor", p.motor);
+  v.section("film", p.film);
+  v.section("integrator", p.integrator);
+  v.value("gravity_direction", p.gravity_direction);
+  v.value("base_position", p.base_position);
+  v.value("base_rotation", p.base_rotation);
 }
 
 template <class V, SpecOf<PlantSpec> S>
@@ -102,10 +170,17 @@ void describe(V& v, S& p) {
   v.section("sampling", p.sampling);
 }
 
+template <class V, SpecOf<FilmSensorSpec> S>
+void describe(V& v, S& p) {
+  v.value("rate_filter", p.rate_filter);
+  v.section("sampling", p.sampling);
+}
+
 template <class V, SpecOf<SensorsSpec> S>
 void describe(V& v, S& p) {
   v.section("angle_network", p.angle_network);
   v.section("tip_curvature", p.tip_curvature);
+  v.section("film", p.film);
 }
 
 template <class V, SpecOf<TargetShapeSpec> S>
@@ -128,6 +203,7 @@ void describe(V& v, S& p) {
   v.value("network", p.network);
   v.value("kappa_tip", p.kappa_tip);
   v.value("tau_desired", p.tau_desired);
+  v.value("film_segment", p.film_segment);
   v.value("timing", p.timing);
   v.value("rate_hz", p.rate_hz);
   v.value("torque_limit", p.torque_limit);
@@ -154,6 +230,7 @@ void describe(V& v, S& p) {
   v.value("name", p.name);
   v.value("duration", p.duration);
   v.value("locked", p.locked);
+  v.value("pressure", p.pressure);
   v.section("torque", p.torque);
   v.section("controller", p.controller);
 }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
 #include "tentacle/scenario/scenario_spec.hpp"
 
@@ -15,6 +16,8 @@ struct Readings {
   std::array<Eigen::VectorXd, 2> y_rate;       ///< their rates, rad m / s
   Channels kappa_m{0.0, 0.0};                  ///< tip curvature reading per channel, rad/m
   Channels kappa_m_rate{0.0, 0.0};             ///< its rate, rad/(m s)
+  std::vector<double> film_kappa;              ///< thick-film sensors (chain), calibrated curvature per segment, rad/m
+  std::vector<double> film_kappa_rate;         ///< their filtered backward-difference rates, rad/(m s)
 };
 
 }  // namespace tentacle

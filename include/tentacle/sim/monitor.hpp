@@ -13,6 +13,9 @@
 ///  Theorem 1: wsv_err_<ch> [rad] (omega~^d - omega~), wsv_err_rate_<ch> [rad/s], V [J/m-like] (A2.1) with P (A2.4);
 ///  tip sensor: kappa_m_<ch> [rad/m], kappa_m_rate_<ch> (delivered); Theorem 2: kappa_err_<ch> (kappa_d(l) -
 ///  kappa_m), kappa_err_rate_<ch>; either theorem: eta_<ch> (3.39) and J_<ch> (A1.2), V.
+/// Chain runs add: tau_cmd_<ch> (the commanded torque; tau_<ch> is what the actuator delivers), current_<ch> [A],
+///  film<k>_kappa, film<k>_kappa_rate (the delivered thick-film reading of segment k+1 and its rate), film<k>_true
+///  (the film span's true curvature), film<k>_counts (ADC), pressure<k> [Pa], stick_dofs (joints held by friction).
 /// A column that does not apply in a phase (a Theorem 2 error during a Theorem 1 phase) is absent
 /// (`present` false): written as an empty cell.
 
@@ -35,7 +38,8 @@ class Monitor {
  private:
   std::vector<std::string> names_;
   int n_sensors_ = 0, n_channels_ = 1;
-  bool network_ = false, tip_ = false, any_t1_ = false, any_t2_ = false;
+  bool network_ = false, tip_ = false, any_t1_ = false, any_t2_ = false, chain_ = false;
+  ChainData scratch_chain_;  // energy evaluation of the chain (needs a workspace)
   Eigen::Matrix<double, Eigen::Dynamic, 3> r_;
   Eigen::VectorXd d1_;
   DistributedData scratch_;  // gravity evaluation for the Jacobian entries

@@ -18,6 +18,12 @@
 ///      through its LinearLaw composed with the sensor functionals; an open-loop phase follows its schedule;
 ///   4. integrate the plant (plant/distributed_plant.hpp) and check for non-finite or diverging values.
 /// After a failure the status stays failed and the data hold the last state reached.
+///
+/// Plants: `plant.kind = distributed` integrates `Model::plant`; `plant.kind = chain` integrates the vertebra
+/// chain `Model::chain` (plant/chain/) and uses `Model::plant` only as the controllers' design model (the
+/// distributed model of the same scenario: the controllers are designed on the PDE and act on the chain).
+/// Sensors read either plant through its BackboneBasis (nodes or vertebra spans); the chain adds one
+/// thick-film curvature sensor per segment. The chain runs sampled controllers only.
 
 #include <cstdint>
 #include <memory>
@@ -26,6 +32,8 @@
 
 #include "tentacle/control/controller.hpp"
 #include "tentacle/control/controller_design.hpp"
+#include "tentacle/plant/chain/chain_data.hpp"
+#include "tentacle/plant/chain/chain_model.hpp"
 #include "tentacle/plant/distributed_plant.hpp"
 #include "tentacle/plant/torque_schedule.hpp"
 #include "tentacle/scenario/scenario_spec.hpp"
@@ -64,7 +72,10 @@ struct PhaseModel {
 
 struct Model {
   ScenarioSpec spec;
-  DistributedModel plant;
+  DistributedModel plant;            ///< the distributed plant; with the chain, the controllers' design model
+  bool is_chain = false;             ///< plant.kind == chain
+  ChainModel chain;                  ///< the vertebra chain (is_chain)
+  int n_films = 0;                   ///< thick-film sensors (chain: one per segment)
   BackboneBasis basis;               ///< the plant's samples as seen by the sensors
   std::vector<PhaseModel> phases;
   TipCurvatureModel tip;
@@ -75,7 +86,7 @@ struct Model {
   double t_end = 0.0;                ///< s
 };
 
-enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed };
+enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed, kSolverFailed };
 const char* to_string(RunStatus s);
 
 /// What the phase's controller design produced (for outputs and diagnostics).
@@ -87,10 +98,14 @@ struct PhaseDesign {
 };
 
 struct Data {
-  DistributedData plant;
+  DistributedData plant;             ///< the distributed plant's state (unused but allocated with the chain)
+  ChainData chain;                   ///< the chain's state (is_chain)
+  ChainInput chain_input;            ///< torque command and segment pressures held over a chain step
+  std::array<Eigen::VectorXd, 2> chain_w, chain_v;  ///< vertebra angles and rates: the chain's sensor samples
+  double t = 0.0;                    ///< s
   Readings exact;                    ///< ideal readings of the current state
   Readings readings;                 ///< delivered readings (after the sampling model): the controller's input
-  SampledBank network_bank, tip_bank;
+  SampledBank network_bank, tip_bank, film_bank;
   Rng rng;
   std::unique_ptr<Controller> controller;
   LinearLaw law;
@@ -100,6 +115,7 @@ struct Data {
   Channels tau_prev{0.0, 0.0};       ///< last command, for the rate limit
   std::vector<PhaseDesign> designs;  ///< one per phase begun
   std::vector<double> buffer;        ///< exact signals handed to the sampling banks
+  std::int64_t film_last_step = -1;  ///< step of the last film sample (for the rate difference)
   int phase = -1;
   std::int64_t step = 0;             ///< steps taken
   RunStatus status = RunStatus::kRunning;
@@ -114,6 +130,11 @@ Data make_data(const Model& m);
 /// One step, as described above. Returns the status after the step.
 RunStatus step(const Model& m, Data& d);
 /// Time of the data, s.
-inline double time_of(const Data& d) { return d.plant.t; }
+inline double time_of(const Data& d) { return d.t; }
+/// The angle samples the sensors read (distributed: node angles; chain: vertebra angles), channel ch.
+const Eigen::VectorXd& sample_angles(const Model& m, const Data& d, int ch);
+const Eigen::VectorXd& sample_rates(const Model& m, const Data& d, int ch);
+/// The torque applied at the arm's end now, N m (chain: what the actuator delivers).
+Channels applied_torque(const Model& m, const Data& d);
 
 }  // namespace tentacle

@@ -1,4 +1,3 @@
 # expect: plant.nodes = 4: must be in [8, 100000]
 # expect: plant.vertebrae = 0: must be >= 1
-# expect: plant.chain.links = 0: must be >= 1
-plant: {nodes: 4, vertebrae: 0, segments: [0.5, 1.0], chain: {links: 0}}
+plant: {nodes: 4, vertebrae: 0, segments: [0.5, 1.0]}

@@ -1,0 +1,14 @@
+#pragma once
+// Private pieces of the step pipeline shared by simulation.cpp and sensing_pipeline.cpp.
+#include "tentacle/sim/simulation.hpp"
+
+namespace tentacle::internal {
+
+/// Reads every sensor of the current state (exact functionals, then the sampling banks) into
+/// d.exact and d.readings. No allocation.
+void sense(const Model& m, Data& d);
+
+/// Copies the chain's vertebra angles and rates into the sample vectors d.chain_w / d.chain_v.
+void refresh_chain_samples(const Model& m, Data& d);
+
+}  // namespace tentacle::internal

@@ -1,2 +1,0 @@
-# expect: plant.kind = chain: the vertebra-chain plant is not available yet
-plant: {kind: chain}
