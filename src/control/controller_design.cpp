@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "tentacle/plant/distributed_statics.hpp"
 
@@ -77,6 +79,9 @@ Theorem1Design design_theorem1(const DistributedModel& m, int layout, const Angl
   d.gains.G = net.G;
   d.gains.chi_bar = net.chi_bar;
   for (double ci : net.chi_int) d.gains.used.push_back(ci > 0.0);
+  if (net.wsv.size() != m.n_nodes)
+    throw std::invalid_argument("design_theorem1: the network has " + std::to_string(net.wsv.size()) +
+                                " weights, expected one per design node (" + std::to_string(m.n_nodes) + ")");
   if (!(net.chi_bar > 0) || !std::isfinite(net.G)) {
     d.message = "no sensor weight reaches the tip s = l (chi(l) = 0): law (4.2) is undefined";
     return d;

@@ -95,6 +95,13 @@ Model compile(const ScenarioSpec& spec) {
     p.sensing_begin = p.spec.controller.network == NetworkDomain::kWhole ? 0.0 : s_active;
     if (m.has_network) {
       p.network = compile_angle_network(spec.sensors.angle_network, m.basis, p.sensing_begin, l);
+      if (m.is_chain) {
+        BackboneBasis nodes;
+        nodes.s = m.plant.s;
+        p.design_network = compile_angle_network(spec.sensors.angle_network, nodes, p.sensing_begin, l);
+      } else {
+        p.design_network = p.network;
+      }
       for (const auto& W : p.network.W) p.network_rows.push_back(make_sparse_row(W));
     }
     p.schedule = TorqueSchedule(p.spec.torque);
@@ -173,7 +180,7 @@ void begin_phase(const Model& m, Data& d, int p) {
   design.kind = c.kind;
   const std::array<Eigen::VectorXd, 2> w_now = design_state(m, d);
   if (c.kind == ControllerKind::kTheorem1) {
-    design.t1 = design_theorem1(m.plant, ph.layout, ph.network, c, w_now);
+    design.t1 = design_theorem1(m.plant, ph.layout, ph.design_network, c, w_now);
     if (!design.t1.ok) {
       d.designs.push_back(design);
       fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t1.message);

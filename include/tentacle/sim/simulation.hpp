@@ -61,7 +61,8 @@ struct PhaseModel {
   std::int64_t n_steps = 0;
   double t_start = 0.0, t_end = 0.0; ///< s
   double sensing_begin = 0.0;        ///< s_a of the sensing domain (active part or 0 for NetworkDomain::kWhole)
-  AngleNetworkModel network;         ///< weights on the phase's sensing domain
+  AngleNetworkModel network;         ///< weights on the phase's sensing domain, over the plant's samples
+  AngleNetworkModel design_network;  ///< the same network over the design model's nodes (controller design)
   std::vector<SparseRow> network_rows;
   TorqueSchedule schedule;
   int control_period_steps = 1;
