@@ -1,9 +1,21 @@
 find_package(benchmark REQUIRED)
 # One Google Benchmark program per bench/*_benchmark.cpp.
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+# The MuJoCo comparison is optional: built only when MuJoCo (Debian libmujoco-dev) is installed.
+list(FILTER bench_sources EXCLUDE REGEX "mujoco_[^/]*_benchmark\\.cpp$")
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE tentacle_io benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  add_executable(mujoco_chain_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_chain_benchmark.cpp)
+  target_include_directories(mujoco_chain_benchmark PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(mujoco_chain_benchmark PRIVATE tentacle_io benchmark::benchmark ${MUJOCO_LIBRARY})
+else()
+  message(STATUS "MuJoCo not found: bench/mujoco_chain_benchmark.cpp is not built")
+endif()

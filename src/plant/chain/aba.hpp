@@ -115,4 +115,35 @@ void aba_solve(const ChainModel& m, ChainData::Work& w, const Eigen::VectorXd& t
   }
 }
 
+/// A second right-hand side through the factorisation left by aba_solve (same q, armature, modes):
+/// x = (M + A)^-1 tau with no velocity products, no gravity, prescribed DOFs held at x = 0; lambda
+/// gets their holding torques. Reuses the articulated inertias, U and D; overwrites pA and a.
+template <class S>
+void aba_resolve(const ChainModel& m, ChainData::Work& w, const Eigen::Ref<const Eigen::VectorXd>& tau,
+                 const std::vector<std::uint8_t>& mode, Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> lambda) {
+  auto A = arrays(m, w, S{});
+  for (int k = 0; k < m.n_dof; ++k) A.pA[k].setZero();
+  for (int k = m.n_dof - 1; k >= 0; --k) {
+    const typename S::Vec s = S::motion_axis(m.dof_axis[k]);
+    typename S::Vec pa = A.pA[k];
+    if (mode[k] == 0) {
+      w.u[k] = tau(k) - s.dot(A.pA[k]);
+      pa += A.U[k] * (w.Dinv[k] * w.u[k]);
+    }
+    if (k > 0) A.pA[k - 1].noalias() += A.X[k].transpose() * pa;
+  }
+  for (int k = 0; k < m.n_dof; ++k) {
+    const typename S::Vec s = S::motion_axis(m.dof_axis[k]);
+    const typename S::Vec ap = k == 0 ? S::Vec::Zero().eval() : (A.X[k] * A.a[k - 1]).eval();
+    if (mode[k] == 0) {
+      x(k) = w.Dinv[k] * (w.u[k] - A.U[k].dot(ap));
+      A.a[k] = ap + s * x(k);
+    } else {
+      x(k) = 0.0;
+      A.a[k] = ap;
+      lambda(k) = s.dot(A.IA[k] * A.a[k] + A.pA[k]) - tau(k);
+    }
+  }
+}
+
 }  // namespace tentacle::chain_internal

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/LU>
+
 #include "forces.hpp"
 #include "internal.hpp"
 
@@ -39,22 +41,59 @@ void advance_slow_states(const ChainModel& m, ChainData& d, double h, const Chai
   }
 }
 
-// Generalized forces at the theta point (w.q_th, w.v_th), except the rigid-body terms.
-void joint_forces(const ChainModel& m, ChainData& d, const ChainInput& u) {
+// Generalized forces at the theta point (w.q_th, w.v_th), except the rigid-body terms. For the
+// motor driver also the rank-2 slope of the friction-through-cable force, d(tau)/d(v) =
+// -beta_c g_c j_c^T per channel c (j_c: the "+" cable's length gradient, g_c = dT+/ddT j+ +
+// dT-/ddT j-, beta_c = F'(w) / r_p^2), which the iteration treats implicitly (Woodbury).
+void joint_forces(const ChainModel& m, ChainData& d, const ChainInput& u, double th_h) {
   auto& w = d.work;
   w.tau = -(m.stiffness.array() * w.q_th.array() + m.damping.array() * w.v_th.array()).matrix();
   w.tau.array() += w.armature.array() * w.x.array();  // modified-Newton correction (exact at the fixed point)
   for (int k = 0; k < m.n_dof; ++k)
     if (w.mode[k] == 0) w.tau(k) += w.sign(k) * w.friction_kinetic(k);
+  w.motor_beta = {0.0, 0.0};
   if (m.n_cables == 0) return;
   ci::cable_jacobian(m, w.q_th, w.cable_jacobian);
+  const auto& mo = m.spec.motor;
   std::array<double, 2> speed{0.0, 0.0};
   for (int c = 0; c < m.n_cables; ++c)
-    if (m.cable_side[c] > 0) speed[m.cable_channel[c]] = -w.cable_jacobian.col(c).dot(w.v_th) / m.spec.motor.pulley_radius;
+    if (m.cable_side[c] > 0) speed[m.cable_channel[c]] = -w.cable_jacobian.col(c).dot(w.v_th) / mo.pulley_radius;
   const std::array<double, 2> dT = ci::tension_difference(m, u.torque, d.current, speed);
   ci::cable_tensions(m, dT, d.cable_tension);
   for (int c = 0; c < m.n_cables; ++c) w.tau.noalias() -= d.cable_tension[c] * w.cable_jacobian.col(c);
   d.applied_torque = {dT[0] * m.spec.tendon.cable_radius, dT[1] * m.spec.tendon.cable_radius};
+  if (m.spec.actuator != ChainActuator::kTendonMotor) return;
+  const double t0 = m.spec.tendon.pretension;
+  for (int ch = 0; ch < m.n_cables / 2; ++ch) {
+    const double slope = (std::abs(speed[ch]) < mo.friction_velocity ? mo.coulomb_friction / mo.friction_velocity : 0.0) +
+                         mo.viscous_friction;
+    w.motor_beta[ch] = slope / (mo.pulley_radius * mo.pulley_radius);
+    // dT+/d(dT) of cable_tensions: both taut 1/2, minus slack 1, plus slack 0 (dT- = dT+ - 1).
+    const double x = dT[ch], dp = (t0 + 0.5 * x >= std::max(0.0, x)) ? 0.5 : (x > 0.0 ? 1.0 : 0.0);
+    w.motor_j.col(ch) = w.cable_jacobian.col(2 * ch);
+    w.motor_g.col(ch) = dp * w.cable_jacobian.col(2 * ch) + (dp - 1.0) * w.cable_jacobian.col(2 * ch + 1);
+    w.tau.noalias() += (th_h * w.motor_beta[ch] * w.motor_j.col(ch).dot(w.x)) * w.motor_g.col(ch);
+  }
+}
+
+// Woodbury correction of the ABA solution for the implicit motor-friction slope:
+// x = y - Z c, (I + th_h B J^T Z) c = th_h B J^T y, lambda = lambda_y - Lambda_Z c.
+template <class S>
+void motor_correction(const ChainModel& m, ChainData::Work& w, double th_h) {
+  const int nc = m.n_cables / 2;
+  if (m.spec.actuator != ChainActuator::kTendonMotor || (w.motor_beta[0] == 0.0 && w.motor_beta[1] == 0.0)) return;
+  for (int ch = 0; ch < nc; ++ch) ci::aba_resolve<S>(m, w, w.motor_g.col(ch), w.mode, w.motor_z.col(ch), w.motor_lz.col(ch));
+  Eigen::Matrix2d a = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  for (int i = 0; i < nc; ++i) {
+    b(i) = th_h * w.motor_beta[i] * w.motor_j.col(i).dot(w.x);
+    for (int j = 0; j < nc; ++j) a(i, j) += th_h * w.motor_beta[i] * w.motor_j.col(i).dot(w.motor_z.col(j));
+  }
+  const Eigen::Vector2d c = nc == 1 ? Eigen::Vector2d(b(0) / a(0, 0), 0.0) : Eigen::Vector2d(a.partialPivLu().solve(b));
+  for (int ch = 0; ch < nc; ++ch) {
+    w.x.noalias() -= c(ch) * w.motor_z.col(ch);
+    w.lambda.noalias() -= c(ch) * w.motor_lz.col(ch);
+  }
 }
 
 // One substep of size h; false if the fixed point (or the friction active set) did not settle.
@@ -85,10 +124,11 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
     w.tip_couple = m.spec.actuator == ChainActuator::kTipCouple ? ci::tip_couple_base(m, w, u.torque) : Eigen::Vector3d::Zero();
     if (m.spec.actuator == ChainActuator::kTipCouple) d.applied_torque = u.torque;
     ci::aba_external<S>(m, w);
-    joint_forces(m, d, u);
+    joint_forces(m, d, u, th * h);
     for (int k = 0; k < m.n_dof; ++k)
       if (w.mode[k]) w.x(k) = -w.v0(k) / h;
     ci::aba_solve<S>(m, w, w.tau, w.armature, w.mode, w.x, w.lambda);
+    motor_correction<S>(m, w, th * h);
     w.dv_new = h * w.x;
     if (!w.dv_new.allFinite()) return false;
     // Active set of stick/slip (velocity-level Coulomb friction with a static bound).

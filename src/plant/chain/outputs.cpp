@@ -111,6 +111,7 @@ ChainData make_chain_data(const ChainModel& m) {
                              &w.friction_static, &w.friction_kinetic, &w.sign, &w.warm})
     *x = Eigen::VectorXd::Zero(n);
   w.cable_jacobian = Eigen::MatrixXd::Zero(n, m.n_cables);
+  for (Eigen::MatrixXd* x : {&w.motor_j, &w.motor_g, &w.motor_z, &w.motor_lz}) *x = Eigen::MatrixXd::Zero(n, 2);
   w.mode.assign(n, 0);
   w.pressure0.assign(m.n_segments, 0.0);
   w.stick0.assign(n, 0);

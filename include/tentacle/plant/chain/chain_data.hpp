@@ -79,6 +79,8 @@ struct ChainData {
     Eigen::VectorXd q0, v0, dv, dv_new, x, q_th, v_th, tau, armature, lambda, friction_static,
         friction_kinetic, sign, warm;
     Eigen::MatrixXd cable_jacobian;       ///< d(cable length)/d(q) (n_dof x n_cables)
+    Eigen::MatrixXd motor_j, motor_g, motor_z, motor_lz;  ///< rank-2 motor-friction Jacobian terms (n_dof x 2)
+    std::array<double, 2> motor_beta{0.0, 0.0};
     std::vector<std::uint8_t> mode;       ///< per DOF: 0 free, 1 stick
     std::vector<std::uint8_t> stick0;     ///< stick flags at the start of a substep
     std::vector<double> pressure0;        ///< pressures at the start of a substep

@@ -1,0 +1,76 @@
+// chain_step allocates nothing and is deterministic. Counts every global operator new of this test
+// executable while chain_step runs.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "tentacle/plant/chain/chain_step.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  ++g_allocations;
+  const std::size_t al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+using namespace tentacle;
+
+namespace {
+
+// A busy run: tendons + motor, friction switching on and off, both channels in 3-D.
+Eigen::VectorXd busy_run(int dim, long* allocations) {
+  ChainGeometry g;
+  g.dimension = dim;
+  const ChainModel m = compile_chain(ChainSpec{}, g);
+  ChainData d = make_chain_data(m);
+  ChainInput u = make_chain_input(m);
+  const long before = g_allocations.load();
+  for (int i = 0; i < 1500; ++i) {
+    u.torque = {i < 700 ? 1.5 : -0.5, dim == 3 ? 0.3 : 0.0};
+    u.pressure = {i > 400 && i < 1000 ? m.spec.pneumatic.max_pressure : 0.0, 0.0};
+    EXPECT_EQ(chain_step(m, d, 2e-3, u), ChainStatus::kOk);  // two substeps each
+  }
+  *allocations = g_allocations.load() - before;
+  return d.q;
+}
+
+}  // namespace
+
+TEST(ChainAllocation, StepAllocatesNothingPlanar) {
+  long n = -1;
+  busy_run(2, &n);
+  EXPECT_EQ(n, 0);
+}
+
+TEST(ChainAllocation, StepAllocatesNothingSpatial) {
+  long n = -1;
+  busy_run(3, &n);
+  EXPECT_EQ(n, 0);
+}
+
+TEST(ChainAllocation, RunsAreBitIdentical) {
+  long n = 0;
+  const Eigen::VectorXd a = busy_run(3, &n), b = busy_run(3, &n);
+  EXPECT_TRUE((a.array() == b.array()).all());
+}
