@@ -113,3 +113,27 @@ TEST(ChainDynamics, MidpointConservesEnergySpatial) {
   EXPECT_LT(coarse, 2e-3);
   EXPECT_LT(fine, 0.35 * coarse);
 }
+
+TEST(ChainDynamics, SpatialChainBentInOnePlaneIsThePlanarChain) {
+  // theta-only actuation from rest: the 3-D universal-joint chain must stay in the XZ plane and
+  // follow the hinge chain step for step (same masses, springs, dampers, gravity, couple).
+  ChainSpec s;
+  s.actuator = ChainActuator::kTipCouple;
+  ChainGeometry g2, g3;
+  g3.dimension = 3;
+  const ChainModel m2 = compile_chain(s, g2), m3 = compile_chain(s, g3);
+  ChainData d2 = make_chain_data(m2), d3 = make_chain_data(m3);
+  ChainInput u2 = make_chain_input(m2), u3 = make_chain_input(m3);
+  u2.torque = u3.torque = {1.2, 0.0};
+  for (int i = 0; i < 500; ++i) {
+    ASSERT_EQ(chain_step(m2, d2, 2e-3, u2), ChainStatus::kOk);
+    ASSERT_EQ(chain_step(m3, d3, 2e-3, u3), ChainStatus::kOk);
+  }
+  for (int j = 0; j < m2.n_links; ++j) {
+    EXPECT_NEAR(d3.q(2 * j), d2.q(j), 1e-10) << "joint " << j;
+    EXPECT_EQ(d3.q(2 * j + 1), 0.0);
+    EXPECT_NEAR(d3.vertebrae[j].theta, d2.vertebrae[j].theta, 1e-10);
+    EXPECT_NEAR(d3.vertebrae[j].q, M_PI / 2, 1e-12);
+    EXPECT_NEAR((d3.joint_positions[j + 1] - d2.joint_positions[j + 1]).norm(), 0.0, 1e-10);
+  }
+}

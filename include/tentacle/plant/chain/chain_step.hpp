@@ -18,8 +18,11 @@
 /// chain frequency ~ 2 sqrt(k / I_vertebra) ~ 3e3 rad/s at N = 24, growing like N), so an explicit
 /// scheme needs dt ~ 1e-4..1e-5 s; here K and D are treated implicitly through the "armature"
 /// theta h D + theta^2 h^2 K that ABA adds to each joint's articulated inertia, which makes the
-/// iteration a modified Newton method whose Jacobian is exact for the stiff (diagonal) part; only
-/// gravity, velocity products, cable geometry and d(M)/dq are iterated. It converges in 2-5 passes at
+/// iteration a modified Newton method whose Jacobian is exact for the stiff (diagonal) part; the
+/// motor's regularised Coulomb friction, which reaches every joint through the cable as a steep
+/// rank-1 damping per channel, is made implicit too (Woodbury correction with one extra O(N)
+/// back-substitution per channel); only gravity, velocity products, cable geometry and d(M)/dq are
+/// iterated. It converges in 2-5 passes at
 /// h = 1e-3 s, and each pass is O(N). Friction enters at velocity level (stick = prescribed
 /// dv_i = -v_i, a hybrid-ABA joint, with the holding torque bounded by mu_s N r_f; slip = kinetic
 /// torque opposing the motion; an active-set update inside the same iteration), so a stuck joint
