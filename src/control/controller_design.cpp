@@ -153,7 +153,7 @@ Theorem1Design design_theorem1(const DistributedModel& m, int layout, const Angl
 }
 
 Theorem2Design design_theorem2(const DistributedModel& m, int layout, const ControllerSpec& c,
-                               const std::array<Eigen::VectorXd, 2>& w_now) {
+                               const std::array<Eigen::VectorXd, 2>& w_now, const Eigen::VectorXd* reading) {
   Theorem2Design d;
   const PlantLayout& lay = m.layouts.at(layout);
   const double la = lay.all_locked ? 0.0 : m.spec.length - active_start(m, lay);
@@ -163,6 +163,37 @@ Theorem2Design design_theorem2(const DistributedModel& m, int layout, const Cont
   d.gains.K2 = c.k2;
   d.gains.kappa_d = c.kappa_tip;
   d.gains.source = c.film_segment;
+  if (c.tau_desired == TauDesired::kEquilibrium) {
+    if (reading == nullptr || reading->size() != m.n_nodes)
+      throw std::invalid_argument("design_theorem2: kEquilibrium needs the sensor functional over the design nodes");
+    // secant on F(tau) = reading . omega_static(tau) - kappa_d, theta channel (q: EI kappa_d)
+    Channels t0{0.0, 0.0}, t1{m.params[0].EI * c.kappa_tip[0], m.params[1].EI * c.kappa_tip[1]};
+    if (t1[0] == 0.0) t1[0] = 0.1 * m.params[0].EI;
+    auto F = [&](const Channels& tau, double& f) {
+      std::array<Eigen::VectorXd, 2> w = w_now;
+      const StaticResult r = solve_static(m, layout, tau, w);
+      if (!r.ok) d.message = "desired torque: " + r.message;
+      f = reading->dot(w[0]) - c.kappa_tip[0];
+      return r.ok;
+    };
+    double f0 = 0.0, f1 = 0.0;
+    if (!F(t0, f0) || !F(t1, f1)) return d;
+    for (int it = 0; it < 60 && std::abs(f1) > 1e-12 && f1 != f0; ++it) {
+      const double t2 = t1[0] - f1 * (t1[0] - t0[0]) / (f1 - f0);
+      t0 = t1;
+      f0 = f1;
+      t1[0] = t2;
+      if (!F(t1, f1)) return d;
+    }
+    if (std::abs(f1) > 1e-9) {
+      d.message = "desired torque: the secant iteration did not reach the sensor target (residual " +
+                  std::to_string(f1) + " rad/m)";
+      return d;
+    }
+    d.gains.tau_d = t1;
+    d.ok = true;
+    return d;
+  }
   for (int ch = 0; ch < m.n_channels; ++ch) {
     if (c.tau_desired == TauDesired::kPde) {
       d.gains.tau_d[ch] = m.params[ch].EI * c.kappa_tip[ch];

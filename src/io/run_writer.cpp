@@ -119,12 +119,14 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   snap_steps.erase(std::unique(snap_steps.begin(), snap_steps.end()), snap_steps.end());
   std::size_t next_snap = 0;
 
-  std::vector<double> row;
-  std::vector<char> present;
+  std::vector<double> row, last_row;
+  std::vector<char> present, last_present;
   Eigen::Matrix<double, Eigen::Dynamic, 8> shape;
   auto record = [&](long long k) {
     if (k % every == 0 || k == model.total_steps) {
       monitor.evaluate(model, data, row, present);
+      last_row = row;
+      last_present = present;
       buf.clear();
       for (std::size_t i = 0; i < row.size(); ++i) {
         if (i) buf.push_back(',');
@@ -177,9 +179,13 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   out.exit_code = data.status == RunStatus::kFinished ? 0 : 1;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  // summary.json
+  // summary.json: the final state, or after a failure the last recorded (valid) one
   const int nc = model.plant.n_channels;
-  monitor.evaluate(model, data, row, present);
+  if (data.status == RunStatus::kFinished) monitor.evaluate(model, data, row, present);
+  else {
+    row = last_row;
+    present = last_present;
+  }
   json final_j;
   for (std::size_t i = 0; i < row.size(); ++i)
     if (present[i] && std::isfinite(row[i])) final_j[monitor.names()[i]] = row[i];

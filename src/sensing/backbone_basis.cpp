@@ -78,8 +78,9 @@ Eigen::VectorXd point_weights(const BackboneBasis& basis, double s) {
     c(j) = t;
   } else {
     int j = n - 1;
+    // a point within round-off of a span end belongs to that (proximal) span
     for (int i = 0; i < n; ++i)
-      if (s <= basis.end(i)) {
+      if (s <= basis.end(i) + 1e-9 * (basis.end(i) - basis.start(i))) {
         j = i;
         break;
       }

@@ -167,6 +167,24 @@ std::array<Eigen::VectorXd, 2> design_state(const Model& m, const Data& d) {
   return w;
 }
 
+// The Theorem 2 sensor as a functional of the design model's nodes: the tip sensor (L_s chord at the tip), or the
+// thick film of segment k, (theta(upper vertebra) - theta(lower vertebra)) / L_s with the vertebra angles read at
+// their centres.
+Eigen::VectorXd design_reading(const Model& m, const ControllerSpec& c) {
+  BackboneBasis nodes;
+  nodes.s = m.plant.s;
+  const double l = m.spec.plant.length;
+  if (c.film_segment == 0 || !m.is_chain) {
+    const double Ls = m.spec.sensors.tip_curvature.length > 0 ? m.spec.sensors.tip_curvature.length
+                                                              : l / m.spec.plant.vertebrae;
+    return compile_tip_curvature(Ls, nodes, l).P;
+  }
+  const int k = c.film_segment - 1;
+  const auto centre = [&](int i) { return 0.5 * (m.chain.s_start[i] + m.chain.s_end[i]); };
+  return (point_weights(nodes, centre(m.chain.film_upper[k])) - point_weights(nodes, centre(m.chain.film_lower[k]))) /
+         m.chain.film_length;
+}
+
 // switches layout and pressures, designs the controller, declares a continuous law
 void begin_phase(const Model& m, Data& d, int p) {
   d.phase = p;
@@ -188,7 +206,8 @@ void begin_phase(const Model& m, Data& d, int p) {
     }
     d.controller = std::make_unique<Theorem1Controller>(design.t1.gains);
   } else if (c.kind == ControllerKind::kTheorem2) {
-    design.t2 = design_theorem2(m.plant, ph.layout, c, w_now);
+    const Eigen::VectorXd reading = design_reading(m, c);
+    design.t2 = design_theorem2(m.plant, ph.layout, c, w_now, &reading);
     if (!design.t2.ok) {
       d.designs.push_back(design);
       fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t2.message);
@@ -292,6 +311,10 @@ Data make_data(const Model& m) {
   d.film_bank.configure(m.spec.sensors.film.sampling, m.n_films, 0, dt);
   d.buffer.assign(std::max({2 * nc * m.n_sensors, 2 * nc, m.n_films}), 0.0);
   begin_phase(m, d, 0);
+  if (m.is_chain) {  // the rig starts with the first phase's pressures established (a segment locked at rest)
+    d.chain.pressure = d.chain_input.pressure;
+    for (double& p : d.chain.pressure) p = std::clamp(p, 0.0, m.spec.plant.chain.pneumatic.max_pressure);
+  }
   if (d.status == RunStatus::kRunning) {
     internal::sense(m, d);
     d.plant.tau = initial_torque(m, d);

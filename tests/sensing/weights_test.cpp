@@ -132,3 +132,22 @@ TEST(Sampler, RateDelayNoiseAndQuantisation) {
 
 }  // namespace
 }  // namespace tentacle
+
+namespace tentacle {
+namespace {
+
+TEST(TipCurvatureSensor, OnVertebraSpansReadsTheLastJointOverOneSpacing) {
+  // 24 spans of 1/24: l - L_s = 1 - 1/24 is the end of span 22 only up to round-off
+  BackboneBasis b;
+  b.kind = BackboneBasis::Kind::kSpans;
+  b.start = Eigen::VectorXd::LinSpaced(24, 0.0, 23.0 / 24);
+  b.end = b.start.array() + 1.0 / 24;
+  const TipCurvatureModel t = compile_tip_curvature(1.0 / 24, b, 1.0);
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(24);
+  theta(23) = 0.1;
+  theta(22) = 0.04;
+  EXPECT_NEAR(t.P.dot(theta), (0.1 - 0.04) * 24, 1e-12);
+}
+
+}  // namespace
+}  // namespace tentacle

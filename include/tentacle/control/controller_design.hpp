@@ -51,7 +51,9 @@ struct Theorem2Design {
   double active_length = 0.0;  ///< l - s_a, m
 };
 
+/// `reading` (n_nodes, or null) is the sensor the law reads as a functional of the design model's nodes,
+/// kappa_m = reading . omega; needed by TauDesired::kEquilibrium (theta channel; q uses EI kappa_d).
 Theorem2Design design_theorem2(const DistributedModel& m, int layout, const ControllerSpec& c,
-                               const std::array<Eigen::VectorXd, 2>& w_now);
+                               const std::array<Eigen::VectorXd, 2>& w_now, const Eigen::VectorXd* reading = nullptr);
 
 }  // namespace tentacle

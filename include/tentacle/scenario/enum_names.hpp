@@ -73,7 +73,8 @@ template <> struct EnumNames<DesiredMode> {
 };
 template <> struct EnumNames<TauDesired> {
   static constexpr auto table =
-      detail::enum_table(std::pair{TauDesired::kPde, "pde"}, std::pair{TauDesired::kReduced, "reduced"});
+      detail::enum_table(std::pair{TauDesired::kPde, "pde"}, std::pair{TauDesired::kReduced, "reduced"},
+                         std::pair{TauDesired::kEquilibrium, "equilibrium"});
 };
 template <> struct EnumNames<ChainActuator> {
   static constexpr auto table = detail::enum_table(std::pair{ChainActuator::kTipCouple, "tip_couple"},

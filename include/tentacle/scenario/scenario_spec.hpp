@@ -159,8 +159,11 @@ struct TargetShapeSpec {
 enum class ControllerKind { kNone, kTheorem1, kTheorem2 };
 /// Theorem 1 desired state (spec §6.1).
 enum class DesiredMode { kWsvEquilibrium, kLiteral, kTipEquilibrium };
-/// Theorem 2 desired torque (spec §5.2 rule): kPde: tau_d = EI kappa_d(l); kReduced: (A3.1).
-enum class TauDesired { kPde, kReduced };
+/// Theorem 2 desired torque (spec §5.2 rule: tau_d is the equilibrium torque of the plant simulated):
+/// kPde: tau_d = EI kappa_d(l), the distributed plant's tip condition (3.46); kReduced: (A3.1) of the reduced
+/// model (3.47); kEquilibrium: the torque under which the design model's static shape gives the sensor the
+/// reading kappa_d (secant on the statics: includes gravity and a sensor away from the tip, e.g. a film).
+enum class TauDesired { kPde, kReduced, kEquilibrium };
 /// How the controller is coupled to the plant. kSampled: evaluated every 1/rate_hz on the sensor
 /// readings, torque held (zero-order hold). kContinuous: the ideal analogue controller of the paper,
 /// evaluated inside the implicit integrator (needs exact, undelayed sensors and a linear law).
