@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Model-mismatch table (issue 4): each Section 5 scenario on the distributed plant (scenarios/paper/) and with
+the same controller design acting on the vertebra chain (scenarios/chain/). Runs `tentacle run` for each (in a
+temporary directory) and prints a Markdown table of the final error, the settling time and the peak torque.
+
+    python3 scripts/mismatch.py [--tentacle build/tentacle]
+
+Error: the weighted-state error |Delta omega~| (Theorem 1) or the tip curvature error |Delta kappa| (Theorem 2)
+at the end of each phase; settling time: the last time in the phase at which the error is farther than 2 % of its
+total change from its final value (settling towards where it ends, which is not zero on the chain); peak torque: max |tau_theta| over the run (the torque applied at the arm's end).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+CASES = [("Sequence 1", "seq1"), ("Sequence 2", "seq2"), ("Problem B coil", "problem_b_coil")]
+
+
+def run(tentacle, scenario, out):
+    r = subprocess.run([tentacle, "run", scenario, "--quiet", "--out", out], capture_output=True, text=True)
+    with open(os.path.join(out, "summary.json")) as f:
+        return r.returncode, json.load(f)
+
+
+def phase_metrics(out, summary):
+    with open(os.path.join(out, "timeseries.csv")) as f:
+        rows = list(csv.DictReader(f))
+    res = []
+    for k, ph in enumerate(summary["scenario"]["phases"]):
+        col = "wsv_err_theta" if ph["controller"] == "theorem1" else "kappa_err_theta"
+        seg = [r for r in rows if r["phase"] != "" and int(float(r["phase"])) == k and r.get(col, "") != ""]
+        if not seg:
+            res.append(None)
+            continue
+        e0, ef = float(seg[0][col]), float(seg[-1][col])
+        last = float(seg[0]["t"])
+        for r in seg:
+            if abs(float(r[col]) - ef) > 0.02 * abs(e0 - ef):
+                last = float(r["t"])
+        res.append((ph["name"], abs(float(seg[-1][col])), last - ph["t_start"], float(seg[-1]["t"]) - ph["t_start"]))
+    peak = max(abs(float(r["tau_theta"])) for r in rows)
+    return res, peak
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--tentacle", default=os.path.join(ROOT, "build", "tentacle"))
+    a = ap.parse_args()
+    print("| scenario | phase | plant | status | final error | settling time (2 %) [s] | peak torque [N m] |")
+    print("|---|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for title, name in CASES:
+            for plant, folder in (("distributed", "paper"), ("chain", "chain")):
+                out = os.path.join(tmp, f"{name}_{plant}")
+                rc, s = run(a.tentacle, os.path.join(ROOT, "scenarios", folder, name + ".yaml"), out)
+                metrics, peak = phase_metrics(out, s)
+                status = s["status"] if s["status"] == "ok" else f'{s["status"]} at t = {s.get("failed_at", s["t_end"]):g} s'
+                for m in metrics:
+                    if m is None:
+                        continue
+                    ph, err, settle, dur = m
+                    unit = "rad/m" if name == "problem_b_coil" else "rad"
+                    st = f"{settle:.2f}" if settle < dur - 1e-9 else f"> {dur:g} (not settled)"
+                    print(f"| {title} | {ph} | {plant} | {status} | {err:.3g} {unit} | {st} | {peak:.3g} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
