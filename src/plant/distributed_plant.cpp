@@ -18,6 +18,20 @@ int segment_end_node(const PlantSpec& p, int k) {  // node index of s_k (k = 0..
   return static_cast<int>(std::lround(p.segments[k - 1] / p.length * p.nodes));
 }
 
+// (1 + g beta) I - g^2 A, factored, and its torque column u = matrix^{-1} (g tip_gain e_last)
+void build_stage(const ChannelOperator& op, double g, double dt, ImplicitStage& st) {
+  const int n = static_cast<int>(op.a_diag.size());
+  st.g = g;
+  const Eigen::VectorXd lo = -g * g * op.a_lower, up = -g * g * op.a_upper;
+  const Eigen::VectorXd di = Eigen::VectorXd::Constant(n, 1.0 + g * op.beta) - g * g * op.a_diag;
+  if (!st.matrix.factor(lo, di, up))
+    throw std::runtime_error("distributed plant: the implicit stage matrix is singular (dt = " + std::to_string(dt) +
+                             ")");
+  st.u = Eigen::VectorXd::Zero(n);
+  st.u(n - 1) = g * op.tip_gain;
+  st.matrix.solve_in_place(st.u);
+}
+
 ChannelOperator build_operator(const PlantSpec& p, const ChannelParams& cp, double sigma_c, const PlantLayout& lay,
                                IntegratorScheme scheme, double dt) {
   ChannelOperator op;
@@ -42,17 +56,9 @@ ChannelOperator build_operator(const PlantSpec& p, const ChannelParams& cp, doub
   }
   op.source = -cdiag * kRest;
   op.beta = cp.b / cp.I_rho;
-  if (scheme == IntegratorScheme::kArs222) {
-    const double gd = kGamma * dt;
-    Eigen::VectorXd lo = -gd * gd * op.a_lower, up = -gd * gd * op.a_upper;
-    Eigen::VectorXd di = Eigen::VectorXd::Constant(n, 1.0 + gd * op.beta) - gd * gd * op.a_diag;
-    if (!op.stage.factor(lo, di, up))
-      throw std::runtime_error("distributed plant: the implicit stage matrix is singular (dt = " +
-                               std::to_string(dt) + ")");
-    op.stage_u = Eigen::VectorXd::Zero(n);
-    op.stage_u(n - 1) = gd * op.tip_gain;
-    op.stage.solve_in_place(op.stage_u);
-  }
+  if (scheme == IntegratorScheme::kArs222 || scheme == IntegratorScheme::kSbdf2)
+    build_stage(op, kGamma * dt, dt, op.ars);
+  if (scheme == IntegratorScheme::kSbdf2) build_stage(op, 2.0 * dt / 3.0, dt, op.bdf);
   return op;
 }
 
@@ -163,8 +169,8 @@ DistributedData make_distributed_data(const DistributedModel& m) {
     d.v[ch] = Eigen::VectorXd::Zero(n);
     d.lock_ref[ch] = d.w[ch];
     d.h[ch] = Eigen::VectorXd::Zero(n);
-    for (auto* x : {&d.w0[ch], &d.v0[ch], &d.rw[ch], &d.rv[ch], &d.i2[ch], &d.g1[ch], &d.g2[ch], &d.wk[ch],
-                    &d.vk[ch], &d.fb_c[ch]})
+    for (auto* x : {&d.rw[ch], &d.rv[ch], &d.i2[ch], &d.g1[ch], &d.g2[ch], &d.wk[ch], &d.vk[ch], &d.fb_ars.c[ch],
+                    &d.fb_bdf.c[ch], &d.w_prev[ch], &d.v_prev[ch], &d.h_prev[ch]})
       *x = Eigen::VectorXd::Zero(n);
     for (int k = 0; k < 4; ++k) {
       d.kw[ch][k] = Eigen::VectorXd::Zero(n);
@@ -197,30 +203,34 @@ void set_feedback(const DistributedModel& m, DistributedData& d, const std::arra
   const PlantLayout& lay = m.layouts[d.layout];
   d.fb_a = a;
   d.fb_b = b;
-  const double gd = kGamma * m.dt;
+  restart_history(d);
   for (int ch = 0; ch < m.n_channels; ++ch) {
-    d.fb_cu[ch] = 0.0;
-    d.fb_c[ch].setZero();
-    if ((a[ch] == nullptr && b[ch] == nullptr) || lay.all_locked) continue;
-    for (int i = 0; i < m.n_nodes; ++i)
-      if (a[ch] != nullptr && a[ch]->size() != m.n_nodes)
-        throw std::invalid_argument("set_feedback: a has size " + std::to_string(a[ch]->size()) + ", expected " +
-                                    std::to_string(m.n_nodes));
+    if (a[ch] != nullptr && a[ch]->size() != m.n_nodes)
+      throw std::invalid_argument("set_feedback: a has size " + std::to_string(a[ch]->size()) + ", expected " +
+                                  std::to_string(m.n_nodes));
     if (b[ch] != nullptr && b[ch]->size() != m.n_nodes)
       throw std::invalid_argument("set_feedback: b has size " + std::to_string(b[ch]->size()) + ", expected " +
                                   std::to_string(m.n_nodes));
-    const int n = lay.n_free();
-    for (int k = 0; k < n; ++k) {
-      const int i = lay.first_free + k;
-      double c = 0.0;
-      if (a[ch] != nullptr) c += gd * (*a[ch])(i);
-      if (b[ch] != nullptr) c += (*b[ch])(i);
-      d.fb_c[ch](k) = c;
+    const ChannelOperator& op = m.ops[d.layout][ch];
+    for (auto [fb, st] : {std::pair{&d.fb_ars, &op.ars}, std::pair{&d.fb_bdf, &op.bdf}}) {
+      fb->cu[ch] = 0.0;
+      fb->c[ch].setZero();
+      if ((a[ch] == nullptr && b[ch] == nullptr) || lay.all_locked || st->g == 0.0) continue;
+      // c = g a + b on the free nodes: the torque's dependence on the stage unknown V (W = Rw + g V)
+      const int n = lay.n_free();
+      for (int k = 0; k < n; ++k) {
+        const int i = lay.first_free + k;
+        double c = 0.0;
+        if (a[ch] != nullptr) c += st->g * (*a[ch])(i);
+        if (b[ch] != nullptr) c += (*b[ch])(i);
+        fb->c[ch](k) = c;
+      }
+      fb->cu[ch] = fb->c[ch].head(n).dot(st->u);
     }
-    if (m.scheme == IntegratorScheme::kArs222)
-      d.fb_cu[ch] = d.fb_c[ch].head(n).dot(m.ops[d.layout][ch].stage_u);
   }
 }
+
+void restart_history(DistributedData& d) { d.history = false; }
 
 double energy(const DistributedModel& m, const DistributedData& d, const Channels& tau) {
   const PlantLayout& lay = m.layouts[d.layout];

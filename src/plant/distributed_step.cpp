@@ -1,6 +1,7 @@
-// Time stepping of the distributed plant: ARS(2,2,2) IMEX and explicit RK4 (see distributed_plant.hpp).
+// Time stepping of the distributed plant: ARS(2,2,2) and SBDF2 IMEX, explicit RK4 (see distributed_plant.hpp).
 #include <cmath>
 
+#include "distributed_gravity.hpp"
 #include "tentacle/plant/distributed_plant.hpp"
 
 namespace tentacle {
@@ -9,92 +10,6 @@ namespace {
 
 const double kGamma = 1.0 - 1.0 / std::sqrt(2.0);
 const double kDelta = 1.0 - 1.0 / (2.0 * kGamma);
-constexpr double kRest = 1.5707963267948966;
-
-// cos and sin of theta_i along the arm by rotation: with d = theta_{i+1} - theta_i small (|d| <= 0.25 rad),
-// cos/sin of d from their Taylor series to degree 12/13 (truncation < 3e-17) and the addition theorem, which
-// costs a few flops instead of a libm call; larger steps fall back to std::cos/std::sin. Round-off grows like
-// i * eps (1e-14 at 100 nodes), far below the discretisation error.
-struct CosineWalk {
-  double c, s;
-  explicit CosineWalk(double th) : c(std::cos(th)), s(std::sin(th)) {}
-  void advance(double from, double to) {
-    const double d = to - from;
-    if (std::abs(d) > 0.25) {
-      c = std::cos(to);
-      s = std::sin(to);
-      return;
-    }
-    const double d2 = d * d;
-    // cos d = 1 - d^2/2! + ... - d^12/12!; sin d = d (1 - d^2/3! + ... + d^12/13!)
-    const double cd = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 +
-                      d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600))))));
-    const double sd = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880 +
-                      d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800)))))));
-    const double cn = c * cd - s * sd, sn = s * cd + c * sd;
-    c = cn;
-    s = sn;
-  }
-};
-
-// h(w) at every node for the arrays given (gravity_into mirrors compute_gravity without touching d.w).
-void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
-                  Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
-  const auto& p = m.spec;
-  const int n = m.n_nodes;
-  const bool planar = m.n_channels == 1;
-  if (p.gravity == GravityModel::kOff) {
-    ht.setZero();
-    hq.setZero();
-    return;
-  }
-  if (planar) {  // q = pi/2: only cos(theta) is needed, by the rotation recurrence along the arm
-    CosineWalk walk(wt(0));
-    if (p.gravity == GravityModel::kPaper) {
-      const double k = p.rho_b * p.g * p.area, half = 0.5 * m.ds;
-      double acc = 0.0, prev = walk.c;
-      ht(0) = 0.0;
-      for (int i = 1; i < n; ++i) {
-        walk.advance(wt(i - 1), wt(i));
-        acc += half * (prev + walk.c);
-        prev = walk.c;
-        ht(i) = k * acc;
-      }
-    } else {
-      const double k = p.rho_b * p.g;
-      for (int i = 0; i < n; ++i) {
-        if (i > 0) walk.advance(wt(i - 1), wt(i));
-        ht(i) = -k * (p.length - m.s(i)) * walk.c;
-      }
-    }
-    hq.setZero();
-    return;
-  }
-  if (p.gravity == GravityModel::kPaper) {
-    const double k = p.rho_b * p.g * p.area;
-    double acc_t = 0.0, acc_q = 0.0, prev_t = 0.0, prev_q = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
-      const double ft = ct * sq, fq = st * cq;
-      if (i > 0) {
-        acc_t += 0.5 * m.ds * (prev_t + ft);
-        acc_q += 0.5 * m.ds * (prev_q + fq);
-      }
-      prev_t = ft;
-      prev_q = fq;
-      ht(i) = k * acc_t;
-      hq(i) = k * acc_q;
-    }
-    return;
-  }
-  const double k = p.rho_b * p.g;
-  for (int i = 0; i < n; ++i) {
-    const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
-    const double arm = p.length - m.s(i);
-    ht(i) = -k * arm * ct * sq;
-    hq(i) = -k * arm * st * cq;
-  }
-}
 
 double offset_at(const BoundaryTorque& u, int ch, double t) {
   return u.schedule != nullptr ? u.schedule->eval(ch, t - u.schedule_t0) : u.offset[ch];
@@ -112,16 +27,18 @@ double linear_row(const ChannelOperator& op, const PlantLayout& lay, const Eigen
   return r;
 }
 
-// Implicit stage of ARS222 for one channel, on the free nodes:
-//   W = Rw + gd V,  V = Rv + gd (A W - beta V + source + left coupling + tip_gain e tau(W, V)).
+// One implicit stage for one channel, on the free nodes (coefficient g = st.g):
+//   W = Rw + g V,  V = Rv + g (A W - beta V + source + left coupling + tip_gain e tau(W, V)).
 // rw: Rw over all nodes (frozen nodes hold their angles); rv: Rv on the free nodes, replaced by V;
-// W is written to the free part of wout. Returns false when the feedback makes the stage singular.
+// W is written to the free part of wout (which may be rw itself). Returns false when the feedback makes the
+// stage singular.
 bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch, double ts, const BoundaryTorque& u,
-                    const Eigen::VectorXd& rw, Eigen::Ref<Eigen::VectorXd> rv, Eigen::VectorXd& wout) {
+                    const ImplicitStage& st, const FeedbackCache& fb, const Eigen::VectorXd& rw,
+                    Eigen::Ref<Eigen::VectorXd> rv, Eigen::VectorXd& wout) {
   const PlantLayout& lay = m.layouts[d.layout];
   const ChannelOperator& op = m.ops[d.layout][ch];
   const int n = lay.n_free(), f = lay.first_free;
-  const double gd = kGamma * m.dt;
+  const double gd = st.g;
   double tau_known = offset_at(u, ch, ts);
   if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(rw);
   // z = Rv + gd (A Rw + constant terms), as whole-segment expressions
@@ -133,12 +50,12 @@ bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch,
   }
   if (!lay.neumann_left) rv(0) += gd * op.left_coupling * rw(f - 1);
   rv(n - 1) += gd * op.tip_gain * tau_known;
-  op.stage.solve_in_place(rv);
+  st.matrix.solve_in_place(rv);
   // rank-one feedback correction (Sherman-Morrison)
   if (u.a[ch] != nullptr || u.b[ch] != nullptr) {
-    const double denom = 1.0 - d.fb_cu[ch];
+    const double denom = 1.0 - fb.cu[ch];
     if (denom == 0.0 || !std::isfinite(denom)) return false;
-    rv += op.stage_u * (d.fb_c[ch].head(n).dot(rv) / denom);
+    rv += st.u * (fb.c[ch].head(n).dot(rv) / denom);
   }
   wout.segment(f, n) = x + gd * rv;
   return true;
@@ -181,7 +98,7 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
     V2 = d.v[ch].segment(f, n) + (gd * inv) * d.g1[ch].segment(f, n);
     d.rv[ch].segment(f, n) = V2;  // Rv of stage 2, for I2 below
     d.wk[ch] = d.w[ch];
-    if (!implicit_stage(m, d, ch, d.t + gd, u, d.w[ch], V2, d.wk[ch])) return PlantStatus::kNonFinite;
+    if (!implicit_stage(m, d, ch, d.t + gd, u, m.ops[d.layout][ch].ars, d.fb_ars, d.w[ch], V2, d.wk[ch])) return PlantStatus::kNonFinite;
     // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
     d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) / gd;
   }
@@ -194,7 +111,58 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
     auto V3 = d.v[ch].segment(f, n);
     V3 += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) + (kDelta * inv) * d.g1[ch].segment(f, n) +
                 ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
-    if (!implicit_stage(m, d, ch, d.t + dt, u, d.rw[ch], V3, d.w[ch])) return PlantStatus::kNonFinite;
+    if (!implicit_stage(m, d, ch, d.t + dt, u, m.ops[d.layout][ch].ars, d.fb_ars, d.rw[ch], V3, d.w[ch])) return PlantStatus::kNonFinite;
+  }
+  return finish_step(m, d, u);
+}
+
+// the torque offset jumps between the previous step and this one (restart rule of SBDF2)
+bool torque_jumped(const DistributedModel& m, const DistributedData& d, const BoundaryTorque& u) {
+  if (u.schedule != nullptr) return u.schedule->jumps_in(d.t - m.dt - u.schedule_t0, d.t - u.schedule_t0);
+  return u.offset != d.offset_prev;
+}
+
+// SBDF2 (distributed_plant.hpp): with g = 2 dt / 3, per channel on the free nodes
+//   Rw = (4 w_n - w_{n-1}) / 3,  Rv = (4 v_n - v_{n-1}) / 3 + (g / I_rho) (2 h(w_n) - h(w_{n-1})),
+// then the implicit stage W = Rw + g V, V = Rv + g f_I(W, V) gives y_{n+1} = (W, V). Without history (or after
+// a torque jump) one ARS222 step instead, which records y_n and h(w_n) as the history.
+PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
+  const PlantLayout& lay = m.layouts[d.layout];
+  const int nc = m.n_channels, n = lay.n_free(), f = lay.first_free;
+  const bool jumped = torque_jumped(m, d, u);
+  d.offset_prev = u.offset;
+  if (!d.history || jumped) {
+    for (int ch = 0; ch < nc; ++ch) {
+      d.w_prev[ch].segment(f, n) = d.w[ch].segment(f, n);
+      d.v_prev[ch].segment(f, n) = d.v[ch].segment(f, n);
+    }
+    const PlantStatus st = step_ars222(m, d, u);  // h(w_n) is its first gravity evaluation, in g1
+    for (int ch = 0; ch < nc; ++ch) d.g1[ch].swap(d.h_prev[ch]);
+    d.history = true;
+    return st;
+  }
+  gravity_into(m, d.w[0], d.w[1], d.g1[0], d.g1[1]);
+  constexpr double kThird = 1.0 / 3.0;
+  for (int ch = 0; ch < nc; ++ch) {
+    const ImplicitStage& st = m.ops[d.layout][ch].bdf;
+    const double gi = st.g / m.params[ch].I_rho;
+    double* w = d.w[ch].data() + f;
+    double* v = d.v[ch].data() + f;
+    double* wp = d.w_prev[ch].data() + f;
+    double* vp = d.v_prev[ch].data() + f;
+    const double* h = d.g1[ch].data() + f;
+    const double* hp = d.h_prev[ch].data() + f;
+    // one pass: (w, v) <- (Rw, Rv) in place, and (w_prev, v_prev) <- (w_n, v_n)
+    for (int k = 0; k < n; ++k) {
+      const double wn = w[k], vn = v[k];
+      w[k] = (4.0 * wn - wp[k]) * kThird;
+      v[k] = (4.0 * vn - vp[k]) * kThird + gi * (2.0 * h[k] - hp[k]);
+      wp[k] = wn;
+      vp[k] = vn;
+    }
+    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.w[ch], d.v[ch].segment(f, n), d.w[ch]))
+      return PlantStatus::kNonFinite;
+    d.g1[ch].swap(d.h_prev[ch]);
   }
   return finish_step(m, d, u);
 }
@@ -245,9 +213,12 @@ PlantStatus step_rk4(const DistributedModel& m, DistributedData& d, const Bounda
 
 PlantStatus step_distributed(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
   if (m.layouts[d.layout].all_locked) return finish_step(m, d, u);
-  return m.scheme == IntegratorScheme::kArs222 ? step_ars222(m, d, u) : step_rk4(m, d, u);
+  switch (m.scheme) {
+    case IntegratorScheme::kArs222: return step_ars222(m, d, u);
+    case IntegratorScheme::kSbdf2: return step_sbdf2(m, d, u);
+    case IntegratorScheme::kRk4: return step_rk4(m, d, u);
+  }
+  return PlantStatus::kNonFinite;
 }
-
-void compute_gravity(const DistributedModel& m, DistributedData& d) { gravity_into(m, d.w[0], d.w[1], d.h[0], d.h[1]); }
 
 }  // namespace tentacle

@@ -18,4 +18,9 @@ double TorqueSchedule::eval(int ch, double t) const {
   return 0.0;
 }
 
+bool TorqueSchedule::jumps_in(double t0, double t1) const {
+  if (spec_.kind != TorqueScheduleSpec::Kind::kStep || spec_.before == spec_.after) return false;
+  return t0 < spec_.at && spec_.at <= t1;
+}
+
 }  // namespace tentacle

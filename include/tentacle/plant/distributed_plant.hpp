@@ -22,11 +22,31 @@
 /// at s_k with EI w_s(s_k^-) = tau: a pure couple passes through the rigid locked part, whose angles then
 /// follow w(s_k) rigidly, its inertia neglected), or everything. `PlantLayout` describes one such pattern.
 ///
-/// Time: `Scheme::kArs222` is the L-stable, stiffly accurate IMEX Runge-Kutta scheme ARS(2,2,2) of Ascher,
-/// Ruuth and Spiteri (1997): the linear part (elasticity, C term, damping, boundary torque including a
-/// linear feedback law) is implicit, gravity h is explicit. Each implicit stage is one tridiagonal solve
-/// plus a rank-one Sherman-Morrison correction for the feedback, so a step costs O(N) and does not
-/// allocate. `Scheme::kRk4` is classical explicit RK4 for cross-checks (stable only for small dt).
+/// Time: `IntegratorScheme::kArs222` is the L-stable, stiffly accurate IMEX Runge-Kutta scheme ARS(2,2,2) of
+/// Ascher, Ruuth and Spiteri (1997): the linear part (elasticity, C term, damping, boundary torque including
+/// a linear feedback law) is implicit, gravity h is explicit. Two implicit stages and two gravity evaluations
+/// per step. Each implicit stage is one tridiagonal solve plus a rank-one Sherman-Morrison correction for
+/// the feedback, so a step costs O(N) and does not allocate.
+///
+/// `IntegratorScheme::kSbdf2` is the second-order semi-implicit BDF (IMEX BDF2, "SBDF" of Ascher, Ruuth and
+/// Wetton 1995) with y = (w, v), f_I the same implicit linear part and f_E = (0, h / I_rho):
+///   (3 y_{n+1} - 4 y_n + y_{n-1}) / (2 dt) = f_I(y_{n+1}) + 2 f_E(y_n) - f_E(y_{n-1}),
+/// i.e. ONE implicit stage with the coefficient 2 dt / 3 (the same tridiagonal + rank-one structure) and ONE
+/// gravity evaluation per step, about half the cost of ARS222. Why it is safe here: the implicit part is
+/// BDF2, A-stable with R(inf) = 0 (both roots of (3 - 2z) x^2 - 4 x + 1 = 0 tend to 0 as z -> -inf), so the
+/// very stiff modes of the feedback through a tip curvature sensor (Problem B: eigenvalues near -3.7e7 1/s
+/// at N = 96, dt = 1 ms gives z = -3.7e4) are damped in one step, like ARS222's; the explicit part is the
+/// smooth, weak gravity term. Its error constant is larger than ARS222's (both order 2); the reference and
+/// accuracy tests of the paper scenarios hold for both at dt = 1 ms (tests/sim/reference_test.cpp).
+/// Restart rule: BDF2 needs y_{n-1}, h(w_{n-1}) from a smooth solution of the SAME system. The history lives
+/// in DistributedData (w_prev, v_prev, h_prev, preallocated) and is dropped by make_distributed_data,
+/// set_layout, set_feedback and restart_history (phase changes, new law, state edited by hand), and by a
+/// jump of the torque offset: a held offset (`BoundaryTorque::offset`, e.g. a new sampled command) that
+/// differs from the previous step's, or a schedule step (`TorqueSchedule::jumps_in`) inside the previous
+/// step. A step without history is one ARS222 step (second order, one-step), which then fills the history.
+/// So a sampled controller that issues a new command every step makes every step an ARS222 step.
+///
+/// `IntegratorScheme::kRk4` is classical explicit RK4 for cross-checks (stable only for small dt).
 
 #include <Eigen/Core>
 #include <array>
@@ -52,6 +72,15 @@ struct PlantLayout {
 /// Computes the layout of a lock pattern; `locked` must be a validated prefix/suffix/all pattern.
 PlantLayout make_layout(const PlantSpec& plant, const std::vector<int>& locked);
 
+/// One pre-factored implicit stage of the IMEX schemes for one channel and coefficient g: the stage
+///   W = Rw + g V,  V = Rv + g (A W - beta V + source + left coupling + tip_gain e_last tau)
+/// is the tridiagonal system `matrix` V = Rv + g (A Rw + ...) plus the torque's column `u`.
+struct ImplicitStage {
+  double g = 0.0;      ///< stage coefficient, s: (1 - 1/sqrt 2) dt (ARS222) or 2 dt / 3 (SBDF2); 0 = not built
+  Tridiagonal matrix;  ///< (1 + g beta) I - g^2 A
+  Eigen::VectorXd u;   ///< matrix^{-1} (g tip_gain e_last) (n_free): the torque's column, for Sherman-Morrison
+};
+
 /// The compiled linear operator of one channel for one lock pattern and time step.
 struct ChannelOperator {
   // A = (EI D2 + sigma_C c) / I_rho on the free nodes (tridiagonal, the rows as described above)
@@ -60,8 +89,8 @@ struct ChannelOperator {
   double source = 0.0;         ///< constant term -sigma_C c w_r / I_rho on every free row
   double tip_gain = 0.0;       ///< 2 / (I_rho ds): the torque's contribution to w_tt at the last free node
   double beta = 0.0;           ///< b / I_rho, 1/s
-  Tridiagonal stage;           ///< (1 + g dt beta) I - (g dt)^2 A, g = 1 - 1/sqrt(2) (ARS222 only)
-  Eigen::VectorXd stage_u;     ///< stage^{-1} (g dt tip_gain e_last) (n_free)
+  ImplicitStage ars;           ///< g = (1 - 1/sqrt 2) dt: ARS222, and SBDF2's restart steps (kArs222, kSbdf2)
+  ImplicitStage bdf;           ///< g = 2 dt / 3: SBDF2 (kSbdf2 only)
 };
 
 /// Immutable description of the distributed plant: grid, coefficients, one operator set per lock pattern.
@@ -96,6 +125,13 @@ struct BoundaryTorque {
 /// Outcome of one step (numerical failure is a value, never an exception).
 enum class PlantStatus { kOk, kNonFinite, kDiverged };
 
+/// The Sherman-Morrison data of the linear feedback for one implicit stage coefficient g on the active
+/// layout: c = g a + b restricted to the free nodes (the torque's row), and c . u.
+struct FeedbackCache {
+  std::array<Eigen::VectorXd, 2> c;  ///< (n_nodes, the first n_free entries used)
+  std::array<double, 2> cu{0.0, 0.0};
+};
+
 /// Everything that changes. Preallocated by make_distributed_data(); step does not allocate.
 struct DistributedData {
   double t = 0.0;                        ///< s
@@ -104,12 +140,16 @@ struct DistributedData {
   std::array<Eigen::VectorXd, 2> lock_ref;  ///< w at the start of the phase (rigid locked suffix)
   Channels tau{0.0, 0.0};                ///< torque applied at the end of the last step, N m
   int layout = 0;                        ///< active layout id
-  // feedback cache for the active layout: c = g dt a + b restricted to free nodes, and c . u
-  std::array<Eigen::VectorXd, 2> fb_c;
-  std::array<double, 2> fb_cu{0.0, 0.0};
+  // feedback for the active layout: the law (set_feedback) and its caches per stage coefficient
   std::array<const Eigen::VectorXd*, 2> fb_a{nullptr, nullptr}, fb_b{nullptr, nullptr};
+  FeedbackCache fb_ars, fb_bdf;
+  // SBDF2 history (restart rule in the file comment): y_{n-1} = (w_prev, v_prev) on the free nodes and
+  // h_prev = h(w_{n-1}); valid only while `history` is true
+  std::array<Eigen::VectorXd, 2> w_prev, v_prev, h_prev;
+  bool history = false;
+  Channels offset_prev{0.0, 0.0};        ///< held torque offset of the last step (a change restarts SBDF2)
   // workspace
-  std::array<Eigen::VectorXd, 2> w0, v0, rw, rv, i2, g1, g2, wk, vk;
+  std::array<Eigen::VectorXd, 2> rw, rv, i2, g1, g2, wk, vk;
   std::array<std::array<Eigen::VectorXd, 4>, 2> kw, kv;  // RK4 stages
   std::array<Eigen::VectorXd, 2> h;      ///< gravity term h at the nodes (n_nodes), N
 };
@@ -131,6 +171,10 @@ void set_layout(const DistributedModel& m, DistributedData& d, int layout);
 /// Sherman-Morrison scalars for the active layout. Call after set_layout, between steps.
 void set_feedback(const DistributedModel& m, DistributedData& d, const std::array<const Eigen::VectorXd*, 2>& a,
                   const std::array<const Eigen::VectorXd*, 2>& b);
+
+/// Drops the SBDF2 history: the next step is a one-step ARS222 step. Call after changing d.w or d.v by
+/// hand (set_layout and set_feedback call it). No effect on the other schemes.
+void restart_history(DistributedData& d);
 
 /// Advances the state by m.dt under the torque `u` (whose a/b must be those given to set_feedback).
 PlantStatus step_distributed(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u);

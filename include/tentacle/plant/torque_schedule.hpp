@@ -14,6 +14,9 @@ class TorqueSchedule {
   /// tau of channel ch (0 theta, 1 q) at phase time t (s). kStep switches at t >= at; kRamp is linear
   /// between start and end and constant outside.
   [[nodiscard]] double eval(int ch, double t) const;
+  /// True when tau jumps at a phase time in (t0, t1] (a kStep whose `at` lies there and whose values differ):
+  /// a multistep integrator must restart after it. Constant and ramp schedules are continuous.
+  [[nodiscard]] bool jumps_in(double t0, double t1) const;
 
  private:
   TorqueScheduleSpec spec_;

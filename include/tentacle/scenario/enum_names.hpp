@@ -48,6 +48,7 @@ template <> struct EnumNames<GravityModel> {
 };
 template <> struct EnumNames<IntegratorScheme> {
   static constexpr auto table = detail::enum_table(std::pair{IntegratorScheme::kArs222, "ars222"},
+                                                   std::pair{IntegratorScheme::kSbdf2, "sbdf2"},
                                                    std::pair{IntegratorScheme::kRk4, "rk4"});
 };
 template <> struct EnumNames<InitialShapeSpec::Kind> {

@@ -30,9 +30,12 @@ enum class BaseCondition { kClamped, kNeumann };
 /// The term h(omega) of (3.1) (spec §3.3). kPaper: h_theta = rho_b g A int_0^s cos(theta) sin(q);
 /// kPhysical: h = -dV/domega = -rho_b g (l - s) cos(theta) sin(q); kOff: h = 0.
 enum class GravityModel { kPaper, kPhysical, kOff };
-/// Time integrator of the distributed plant. kArs222: L-stable IMEX Runge-Kutta (implicit linear part,
-/// explicit gravity), second order; kRk4: classical explicit RK4, for cross-checks at small dt.
-enum class IntegratorScheme { kArs222, kRk4 };
+/// Time integrator of the distributed plant (details: tentacle/plant/distributed_plant.hpp). kArs222:
+/// L-stable IMEX Runge-Kutta ARS(2,2,2) (implicit linear part, explicit gravity), second order, two stages;
+/// kSbdf2: IMEX BDF2 (SBDF2), second order, one implicit stage and one gravity evaluation per step, restarting
+/// with an ARS222 step at phase changes and torque jumps; kRk4: classical explicit RK4, for cross-checks at
+/// small dt.
+enum class IntegratorScheme { kArs222, kSbdf2, kRk4 };
 
 /// Per-channel PDE coefficients of (3.1), all per unit length (spec §1, erratum E19).
 struct ChannelParams {
