@@ -77,6 +77,22 @@ TEST(DistributedModes, ClampedFreeFrequenciesAndDecayWithinTenthPercentAtN96) {
   }
 }
 
+TEST(DistributedModes, Sbdf2ClampedFreeFrequenciesAndDecayWithinTenthPercentAtN96) {
+  const double b = 0.004;
+  for (int n : {1, 2, 3}) {
+    const ModeFit fit = measure_mode(BaseCondition::kClamped, n, 96, b, IntegratorScheme::kSbdf2, 2e-5);
+    EXPECT_NEAR(fit.omega / analytic_omega(BaseCondition::kClamped, n), 1.0, 1e-3) << "mode " << n;
+    EXPECT_NEAR(fit.decay / (b / (2 * 1e-3)), 1.0, 1e-3) << "mode " << n;
+  }
+}
+
+TEST(DistributedModes, Sbdf2NeumannFreeFrequenciesWithinTenthPercentAtN96) {
+  for (int n : {1, 2}) {
+    const ModeFit fit = measure_mode(BaseCondition::kNeumann, n, 96, 0.004, IntegratorScheme::kSbdf2, 2e-5);
+    EXPECT_NEAR(fit.omega / analytic_omega(BaseCondition::kNeumann, n), 1.0, 1e-3) << "mode " << n;
+  }
+}
+
 TEST(DistributedModes, NeumannFreeFrequenciesWithinTenthPercentAtN96) {
   for (int n : {1, 2}) {
     const ModeFit fit = measure_mode(BaseCondition::kNeumann, n, 96, 0.004, IntegratorScheme::kArs222, 2e-5);
@@ -95,6 +111,13 @@ TEST(DistributedModes, SpatialConvergenceIsSecondOrder) {
   const double order1 = std::log2(err[0] / err[1]), order2 = std::log2(err[1] / err[2]);
   EXPECT_NEAR(order1, 2.0, 0.15);
   EXPECT_NEAR(order2, 2.0, 0.15);
+}
+
+TEST(DistributedModes, Sbdf2AgreesWithRk4) {
+  const ModeFit a = measure_mode(BaseCondition::kClamped, 2, 48, 0.004, IntegratorScheme::kSbdf2, 2e-5);
+  const ModeFit r = measure_mode(BaseCondition::kClamped, 2, 48, 0.004, IntegratorScheme::kRk4, 2e-5);
+  EXPECT_NEAR(a.omega / r.omega, 1.0, 1e-5);
+  EXPECT_NEAR(a.decay / r.decay, 1.0, 1e-4);
 }
 
 TEST(DistributedModes, Rk4AgreesWithArs222) {

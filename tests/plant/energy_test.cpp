@@ -2,9 +2,15 @@
 // one-step scheme of order p changes it only through its numerical dissipation: for a linear oscillator
 // |R(i nu)|^2 = 1 - C nu^(p+2) + ..., a loss of O(dt^(p+2)) per step, O(dt^(p+1)) over a fixed time.
 // So the drift over 0.5 s falls as dt^3 for ARS(2,2,2) (p = 2) and as dt^5 for RK4 (p = 4).
+// SBDF2 (multistep): y' = i omega y gives the principal root of (3/2 - z) x^2 - 2 x + 1/2 = 0, z = i nu,
+// nu = omega dt: x = 1 + z + z^2/2 + z^3/2 + z^4/8 + ..., so |x|^2 = 1 - nu^4/2 + O(nu^6) (the parasitic root
+// ~ 1/3 dies out). The sampled mode sin((n - 1/2) pi s / l) is an exact eigenvector of the discrete operator
+// (the mirror ghost node keeps it), so the relative loss after T is omega_h^4 dt^3 T / 2, omega_h the discrete
+// frequency: order 3, with a known constant.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "tentacle/plant/distributed_plant.hpp"
 
@@ -37,6 +43,18 @@ TEST(DistributedEnergy, Ars222DriftFallsAsDtCubed) {
   const double e2 = energy_drift(IntegratorScheme::kArs222, 1e-4, BaseCondition::kClamped);
   EXPECT_LT(e2, 1e-3);
   EXPECT_NEAR(std::log2(e1 / e2), 3.0, 0.2);
+}
+
+TEST(DistributedEnergy, Sbdf2DriftFallsAsDtCubedWithTheDerivedConstant) {
+  const double dts[2] = {2e-4, 1e-4};
+  double drift[2];
+  for (int k = 0; k < 2; ++k) drift[k] = energy_drift(IntegratorScheme::kSbdf2, dts[k], BaseCondition::kClamped);
+  EXPECT_NEAR(std::log2(drift[0] / drift[1]), 3.0, 0.1);
+  // omega_h^2 = (EI (2 - 2 cos(k ds)) / ds^2 - c) / I_rho for mode 2, N = 48 (b = 0)
+  const ChannelParams cp;
+  const double ds = 1.0 / 48, kk = 1.5 * std::numbers::pi;
+  const double w2 = (cp.EI * (2.0 - 2.0 * std::cos(kk * ds)) / (ds * ds) - cp.c) / cp.I_rho;
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(drift[k] / (w2 * w2 * std::pow(dts[k], 3) * 0.5 / 2), 1.0, 0.02) << dts[k];
 }
 
 TEST(DistributedEnergy, Rk4DriftFallsAsDtToTheFifth) {

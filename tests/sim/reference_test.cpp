@@ -1,5 +1,6 @@
 // The spec's reference results (§8 table, an independent finite-difference prototype) within 2%,
-// and the accuracy of the default discretisation against a converged run.
+// and the accuracy of the default discretisation against a converged run: for each IMEX scheme
+// (integrator.scheme = ars222 and sbdf2, both at the files' dt = 1 ms).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,8 +20,15 @@ constexpr double kTol = 0.02;
 // decay rate of |e(t)| between two times, 1/s
 double decay_rate(double e1, double e2, double dt) { return std::log(std::abs(e1 / e2)) / dt; }
 
-TEST(ReferenceResults, Sequence1) {
-  const Model m = compile(load_repo_scenario("scenarios/paper/seq1.yaml"));
+// the scheme under test as a scenario override
+class ReferenceResults : public ::testing::TestWithParam<const char*> {
+ protected:
+  static std::string scheme() { return std::string("integrator.scheme=") + GetParam(); }
+};
+using Accuracy = ReferenceResults;
+
+TEST_P(ReferenceResults, Sequence1) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {scheme()}));
   Data d = make_data(m);
   std::map<long long, double> err;  // by step
   err[0] = wsv_error(m, d);
@@ -35,8 +43,8 @@ TEST(ReferenceResults, Sequence1) {
   EXPECT_NEAR(d.plant.w[0](96) / -3.496, 1.0, kTol);                     // final theta(l)
 }
 
-TEST(ReferenceResults, Sequence1LiteralDesiredState) {
-  const Model m = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {"controller.desired=literal"}));
+TEST_P(ReferenceResults, Sequence1LiteralDesiredState) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {"controller.desired=literal", scheme()}));
   Data d = make_data(m);
   run_all(m, d);
   ASSERT_EQ(d.status, RunStatus::kFinished);
@@ -46,8 +54,8 @@ TEST(ReferenceResults, Sequence1LiteralDesiredState) {
   EXPECT_NEAR(std::abs(resid) / 0.0575, 1.0, kTol);
 }
 
-TEST(ReferenceResults, Sequence2) {
-  const Model m = compile(load_repo_scenario("scenarios/paper/seq2.yaml"));
+TEST_P(ReferenceResults, Sequence2) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/seq2.yaml", {scheme()}));
   Data d = make_data(m);
   std::map<long long, double> err;
   run_all(m, d, [&](const Data& x) {
@@ -61,8 +69,8 @@ TEST(ReferenceResults, Sequence2) {
   EXPECT_NEAR(d.plant.w[0](96) / 1.448, 1.0, kTol);                      // theta(l)
 }
 
-TEST(ReferenceResults, ProblemBCoilOnThePde) {
-  const Model m = compile(load_repo_scenario("scenarios/paper/problem_b_coil.yaml"));
+TEST_P(ReferenceResults, ProblemBCoilOnThePde) {
+  const Model m = compile(load_repo_scenario("scenarios/paper/problem_b_coil.yaml", {scheme()}));
   Data d = make_data(m);
   std::map<long long, std::array<double, 2>> err;
   run_all(m, d, [&](const Data& x) {
@@ -83,13 +91,14 @@ TEST(ReferenceResults, ProblemBCoilOnThePde) {
   EXPECT_NEAR(d.plant.w[0](96) / 15.5, 1.0, kTol);
 }
 
-TEST(Accuracy, DefaultDiscretisationWithinOneMilliradianOfAConvergedRun) {
+TEST_P(Accuracy, DefaultDiscretisationWithinOneMilliradianOfAConvergedRun) {
   // N = 96, dt = 1 ms against N = 384, dt = 0.1 ms: max |theta| difference on the coarse nodes from t = 0.2 s on.
   // Before that the law's initial torque step (tau(0) = tau_d + G k1 Delta omega~(0) = -8.6 N m) sends a damped
   // wave front down the arm, which any grid resolves only to first order (measured with tentacle run: 0.03 rad
   // at N = 96 and 0.008 rad at N = 384 at t = 0.02 s, the same at dt = 1e-4 s: a spatial error, not a temporal one).
-  const Model coarse = compile(load_repo_scenario("scenarios/paper/seq1.yaml"));
-  const Model fine = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {"plant.nodes=384", "integrator.dt=1e-4"}));
+  const Model coarse = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {scheme()}));
+  const Model fine = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {"plant.nodes=384", "integrator.dt=1e-4",
+                                                                                   "integrator.scheme=ars222"}));
   Data dc = make_data(coarse), df = make_data(fine);
   double worst = 0.0, worst_t = 0.0;
   int worst_node = 0;
@@ -112,6 +121,9 @@ TEST(Accuracy, DefaultDiscretisationWithinOneMilliradianOfAConvergedRun) {
   EXPECT_LT(final_err, 1e-4);
   RecordProperty("max_difference_rad", std::to_string(worst));
 }
+
+INSTANTIATE_TEST_SUITE_P(Schemes, ReferenceResults, ::testing::Values("ars222", "sbdf2"));
+INSTANTIATE_TEST_SUITE_P(Schemes, Accuracy, ::testing::Values("ars222", "sbdf2"));
 
 }  // namespace
 }  // namespace tentacle
