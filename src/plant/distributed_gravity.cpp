@@ -1,95 +1,150 @@
 // Gravity h(w) of (3.1) along the arm (see distributed_plant.hpp for the models).
 #include "distributed_gravity.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace tentacle {
 
 namespace {
 
-// cos and sin of theta_i along the arm by rotation: with d = theta_{i+1} - theta_i small (|d| <= 0.25 rad),
-// cos/sin of d from their Taylor series to degree 12/13 (truncation < 3e-17) and the addition theorem, which
-// costs a few flops instead of a libm call; larger steps fall back to std::cos/std::sin. Round-off grows like
-// i * eps (1e-14 at 100 nodes), far below the discretisation error.
-struct CosineWalk {
+// (-1)^j / (2j)! and (-1)^j / (2j+1)!: the Taylor coefficients of cos d and sin d / d in powers of d^2
+constexpr double kCosC[] = {1.0, -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600};
+constexpr double kSinC[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800};
+// the largest |d| for which the degree-2K truncation of cos d (first omitted term d^(2K+2) / (2K+2)!, sin's
+// is smaller) stays below 2^-55 = 2.8e-17, by K
+constexpr double kMaxStep[] = {0.0, 0.0, 0.0, 0.0323, 0.100, 0.2207, 0.397};
+
+// cos and sin of the node angles in order, by rotation: with d = w_i - w_{i-1},
+//   (c, s) <- (c cos d - s sin d, s cos d + c sin d),
+// cos d and sin d from their Taylor polynomials of degree 2K and 2K + 1 (a few flops instead of a libm call).
+// K is chosen per call from max |d| (with_walk), so the loop has no branch; the truncation is below 3e-17 per
+// node and the round-off grows like i eps (1e-14 at 100 nodes), far below the discretisation error.
+template <int K>
+struct TaylorWalk {
   double c, s;
-  explicit CosineWalk(double th) : c(std::cos(th)), s(std::sin(th)) {}
-  void advance(double from, double to) {
-    const double d = to - from;
-    if (std::abs(d) > 0.25) {
-      c = std::cos(to);
-      s = std::sin(to);
-      return;
+  explicit TaylorWalk(double w0) : c(std::cos(w0)), s(std::sin(w0)) {}
+  void next(double prev, double cur) {
+    const double d = cur - prev, d2 = d * d;
+    double cd = kCosC[K], sd = kSinC[K];
+    for (int j = K - 1; j >= 0; --j) {  // Horner in d^2, unrolled (K is a constant)
+      cd = cd * d2 + kCosC[j];
+      sd = sd * d2 + kSinC[j];
     }
-    const double d2 = d * d;
-    // cos d = 1 - d^2/2! + ... - d^12/12!; sin d = d (1 - d^2/3! + ... + d^12/13!)
-    const double cd = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 +
-                      d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600))))));
-    const double sd = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880 +
-                      d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800)))))));
-    const double cn = c * cd - s * sd, sn = s * cd + c * sd;
+    sd *= d;
+    const double cn = c * cd - s * sd;
+    s = s * cd + c * sd;
     c = cn;
-    s = sn;
   }
 };
+
+// the fallback for steps above 0.397 rad (a kinked shape, a transient, a diverging run): libm per node
+struct LibmWalk {
+  double c, s;
+  explicit LibmWalk(double w0) : c(std::cos(w0)), s(std::sin(w0)) {}
+  void next(double, double cur) {
+    c = std::cos(cur);
+    s = std::sin(cur);
+  }
+};
+
+double max_step(const Eigen::VectorXd& w) {
+  const Eigen::Index n = w.size();
+  return n < 2 ? 0.0 : (w.tail(n - 1) - w.head(n - 1)).cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
+}
+
+// calls f(std::type_identity<Walk>{}) with the cheapest walk that is exact for steps up to dmax
+template <class F>
+void with_walk(double dmax, F&& f) {
+  if (dmax <= kMaxStep[3]) f(std::type_identity<TaylorWalk<3>>{});
+  else if (dmax <= kMaxStep[4]) f(std::type_identity<TaylorWalk<4>>{});
+  else if (dmax <= kMaxStep[5]) f(std::type_identity<TaylorWalk<5>>{});
+  else if (dmax <= kMaxStep[6]) f(std::type_identity<TaylorWalk<6>>{});
+  else f(std::type_identity<LibmWalk>{});  // also NaN: propagates
+}
+
+// paper model, planar (q = pi/2): h(s_i) = k int_0^s_i cos(theta) ds by the trapezoid rule
+template <class Walk>
+void planar_paper(const Eigen::VectorXd& wt, double k, double half, Eigen::VectorXd& ht) {
+  Walk walk(wt(0));
+  double acc = 0.0, prev = walk.c;
+  ht(0) = 0.0;
+  for (Eigen::Index i = 1; i < wt.size(); ++i) {
+    walk.next(wt(i - 1), wt(i));
+    acc += half * (prev + walk.c);
+    prev = walk.c;
+    ht(i) = k * acc;
+  }
+}
+
+// paper model, 3-D: h_theta = k int cos(theta) sin(q) ds, h_q = k int sin(theta) cos(q) ds (two walks)
+template <class Walk>
+void spatial_paper(const Eigen::VectorXd& wt, const Eigen::VectorXd& wq, double k, double half, Eigen::VectorXd& ht,
+                   Eigen::VectorXd& hq) {
+  Walk a(wt(0)), b(wq(0));
+  double acc_t = 0.0, acc_q = 0.0, prev_t = a.c * b.s, prev_q = a.s * b.c;
+  ht(0) = 0.0;
+  hq(0) = 0.0;
+  for (Eigen::Index i = 1; i < wt.size(); ++i) {
+    a.next(wt(i - 1), wt(i));
+    b.next(wq(i - 1), wq(i));
+    const double ft = a.c * b.s, fq = a.s * b.c;
+    acc_t += half * (prev_t + ft);
+    acc_q += half * (prev_q + fq);
+    prev_t = ft;
+    prev_q = fq;
+    ht(i) = k * acc_t;
+    hq(i) = k * acc_q;
+  }
+}
+
+// physical model: h = -rho_b g (l - s) (cos th sin q, sin th cos q); planar: q = pi/2
+template <class Walk>
+void physical(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq, Eigen::VectorXd& ht,
+              Eigen::VectorXd& hq) {
+  const double k = m.spec.rho_b * m.spec.g, l = m.spec.length;
+  const Eigen::Index n = wt.size();
+  Walk a(wt(0));
+  if (m.n_channels == 1) {
+    ht(0) = -k * l * a.c;
+    for (Eigen::Index i = 1; i < n; ++i) {
+      a.next(wt(i - 1), wt(i));
+      ht(i) = -k * (l - m.s(i)) * a.c;
+    }
+    return;
+  }
+  Walk b(wq(0));
+  ht(0) = -k * l * a.c * b.s;
+  hq(0) = -k * l * a.s * b.c;
+  for (Eigen::Index i = 1; i < n; ++i) {
+    a.next(wt(i - 1), wt(i));
+    b.next(wq(i - 1), wq(i));
+    const double arm = -k * (l - m.s(i));
+    ht(i) = arm * a.c * b.s;
+    hq(i) = arm * a.s * b.c;
+  }
+}
 
 }  // namespace
 
 void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
                   Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
   const auto& p = m.spec;
-  const int n = m.n_nodes;
-  const bool planar = m.n_channels == 1;
   if (p.gravity == GravityModel::kOff) {
     ht.setZero();
     hq.setZero();
     return;
   }
-  if (planar) {  // q = pi/2: only cos(theta) is needed, by the rotation recurrence along the arm
-    CosineWalk walk(wt(0));
-    if (p.gravity == GravityModel::kPaper) {
-      const double k = p.rho_b * p.g * p.area, half = 0.5 * m.ds;
-      double acc = 0.0, prev = walk.c;
-      ht(0) = 0.0;
-      for (int i = 1; i < n; ++i) {
-        walk.advance(wt(i - 1), wt(i));
-        acc += half * (prev + walk.c);
-        prev = walk.c;
-        ht(i) = k * acc;
-      }
-    } else {
-      const double k = p.rho_b * p.g;
-      for (int i = 0; i < n; ++i) {
-        if (i > 0) walk.advance(wt(i - 1), wt(i));
-        ht(i) = -k * (p.length - m.s(i)) * walk.c;
-      }
-    }
-    return;
-  }
-  if (p.gravity == GravityModel::kPaper) {
-    const double k = p.rho_b * p.g * p.area;
-    double acc_t = 0.0, acc_q = 0.0, prev_t = 0.0, prev_q = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
-      const double ft = ct * sq, fq = st * cq;
-      if (i > 0) {
-        acc_t += 0.5 * m.ds * (prev_t + ft);
-        acc_q += 0.5 * m.ds * (prev_q + fq);
-      }
-      prev_t = ft;
-      prev_q = fq;
-      ht(i) = k * acc_t;
-      hq(i) = k * acc_q;
-    }
-    return;
-  }
-  const double k = p.rho_b * p.g;
-  for (int i = 0; i < n; ++i) {
-    const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
-    const double arm = p.length - m.s(i);
-    ht(i) = -k * arm * ct * sq;
-    hq(i) = -k * arm * st * cq;
-  }
+  const bool planar = m.n_channels == 1;
+  const double dmax = planar ? max_step(wt) : std::max(max_step(wt), max_step(wq));
+  const double k = p.rho_b * p.g * p.area, half = 0.5 * m.ds;
+  with_walk(dmax, [&](auto walk) {
+    using Walk = typename decltype(walk)::type;
+    if (p.gravity == GravityModel::kPhysical) physical<Walk>(m, wt, wq, ht, hq);
+    else if (planar) planar_paper<Walk>(wt, k, half, ht);
+    else spatial_paper<Walk>(wt, wq, k, half, ht, hq);
+  });
 }
 
 void compute_gravity(const DistributedModel& m, DistributedData& d) {

@@ -120,6 +120,8 @@ TEST_P(Accuracy, DefaultDiscretisationWithinOneMilliradianOfAConvergedRun) {
   for (int i = 0; i <= 96; ++i) final_err = std::max(final_err, std::abs(dc.plant.w[0](i) - df.plant.w[0](4 * i)));
   EXPECT_LT(final_err, 1e-4);
   RecordProperty("max_difference_rad", std::to_string(worst));
+  RecordProperty("at", "t = " + std::to_string(worst_t) + " s, node " + std::to_string(worst_node));
+  RecordProperty("final_difference_rad", std::to_string(final_err));
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, ReferenceResults, ::testing::Values("ars222", "sbdf2"));
