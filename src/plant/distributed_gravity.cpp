@@ -9,9 +9,15 @@ namespace tentacle {
 
 namespace {
 
-// (-1)^j / (2j)! and (-1)^j / (2j+1)!: the Taylor coefficients of cos d and sin d / d in powers of d^2
-constexpr double kCosC[] = {1.0, -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600};
-constexpr double kSinC[] = {1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800};
+// ((-1)^j / (2j)!, (-1)^j / (2j+1)!): the Taylor coefficients of cos d and sin d / d in powers of d^2, paired
+// so that one packed (2-lane) Horner scheme evaluates both polynomials
+constexpr double kCosSinC[][2] = {{1.0, 1.0},
+                                  {-1.0 / 2, -1.0 / 6},
+                                  {1.0 / 24, 1.0 / 120},
+                                  {-1.0 / 720, -1.0 / 5040},
+                                  {1.0 / 40320, 1.0 / 362880},
+                                  {-1.0 / 3628800, -1.0 / 39916800},
+                                  {1.0 / 479001600, 1.0 / 6227020800}};
 // the largest |d| for which the degree-2K truncation of cos d (first omitted term d^(2K+2) / (2K+2)!, sin's
 // is smaller) stays below 2^-55 = 2.8e-17, by K
 constexpr double kMaxStep[] = {0.0, 0.0, 0.0, 0.0323, 0.100, 0.2207, 0.397};
@@ -27,12 +33,9 @@ struct TaylorWalk {
   explicit TaylorWalk(double w0) : c(std::cos(w0)), s(std::sin(w0)) {}
   void next(double prev, double cur) {
     const double d = cur - prev, d2 = d * d;
-    double cd = kCosC[K], sd = kSinC[K];
-    for (int j = K - 1; j >= 0; --j) {  // Horner in d^2, unrolled (K is a constant)
-      cd = cd * d2 + kCosC[j];
-      sd = sd * d2 + kSinC[j];
-    }
-    sd *= d;
+    Eigen::Array2d p(kCosSinC[K][0], kCosSinC[K][1]);  // (cos d, sin d / d), Horner in d^2 (K is a constant)
+    for (int j = K - 1; j >= 0; --j) p = p * d2 + Eigen::Array2d(kCosSinC[j][0], kCosSinC[j][1]);
+    const double cd = p[0], sd = d * p[1];
     const double cn = c * cd - s * sd;
     s = s * cd + c * sd;
     c = cn;
@@ -51,7 +54,7 @@ struct LibmWalk {
 
 double max_step(const Eigen::VectorXd& w) {
   const Eigen::Index n = w.size();
-  return n < 2 ? 0.0 : (w.tail(n - 1) - w.head(n - 1)).cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
+  return n < 2 ? 0.0 : (w.tail(n - 1) - w.head(n - 1)).cwiseAbs().maxCoeff();  // a NaN propagates through any walk
 }
 
 // calls f(std::type_identity<Walk>{}) with the cheapest walk that is exact for steps up to dmax
@@ -68,13 +71,14 @@ void with_walk(double dmax, F&& f) {
 template <class Walk>
 void planar_paper(const Eigen::VectorXd& wt, double k, double half, Eigen::VectorXd& ht) {
   Walk walk(wt(0));
+  const double kh = k * half;
   double acc = 0.0, prev = walk.c;
   ht(0) = 0.0;
   for (Eigen::Index i = 1; i < wt.size(); ++i) {
     walk.next(wt(i - 1), wt(i));
-    acc += half * (prev + walk.c);
+    acc += kh * (prev + walk.c);
     prev = walk.c;
-    ht(i) = k * acc;
+    ht(i) = acc;
   }
 }
 
@@ -83,6 +87,7 @@ template <class Walk>
 void spatial_paper(const Eigen::VectorXd& wt, const Eigen::VectorXd& wq, double k, double half, Eigen::VectorXd& ht,
                    Eigen::VectorXd& hq) {
   Walk a(wt(0)), b(wq(0));
+  const double kh = k * half;
   double acc_t = 0.0, acc_q = 0.0, prev_t = a.c * b.s, prev_q = a.s * b.c;
   ht(0) = 0.0;
   hq(0) = 0.0;
@@ -90,12 +95,12 @@ void spatial_paper(const Eigen::VectorXd& wt, const Eigen::VectorXd& wq, double 
     a.next(wt(i - 1), wt(i));
     b.next(wq(i - 1), wq(i));
     const double ft = a.c * b.s, fq = a.s * b.c;
-    acc_t += half * (prev_t + ft);
-    acc_q += half * (prev_q + fq);
+    acc_t += kh * (prev_t + ft);
+    acc_q += kh * (prev_q + fq);
     prev_t = ft;
     prev_q = fq;
-    ht(i) = k * acc_t;
-    hq(i) = k * acc_q;
+    ht(i) = acc_t;
+    hq(i) = acc_q;
   }
 }
 

@@ -43,6 +43,8 @@ ChannelOperator build_operator(const PlantSpec& p, const ChannelParams& cp, doub
   op.a_lower = Eigen::VectorXd::Constant(n, e);
   op.a_upper = Eigen::VectorXd::Constant(n, e);
   op.a_diag = Eigen::VectorXd::Constant(n, -2.0 * e + cdiag);
+  op.a_off = e;
+  op.a_mid = -2.0 * e + cdiag;
   // right end: ghost node carries the torque, w_ss = (2 w_{n-1} - 2 w_n + 2 ds tau / EI) / ds^2
   op.a_lower(n - 1) = 2.0 * e;
   op.a_upper(n - 1) = 0.0;

@@ -41,15 +41,13 @@ bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch,
   const double gd = st.g;
   double tau_known = offset_at(u, ch, ts);
   if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(rw);
-  // z = Rv + gd (A Rw + constant terms), as whole-segment expressions
+  // z = Rv + gd (A Rw + constant terms): the uniform interior rows in one pass, the two end rows in full
   const auto x = rw.segment(f, n);
-  rv.array() += gd * (op.a_diag.array() * x.array() + op.source);
-  if (n > 1) {
-    rv.tail(n - 1).array() += gd * op.a_lower.tail(n - 1).array() * x.head(n - 1).array();
-    rv.head(n - 1).array() += gd * op.a_upper.head(n - 1).array() * x.tail(n - 1).array();
-  }
-  if (!lay.neumann_left) rv(0) += gd * op.left_coupling * rw(f - 1);
-  rv(n - 1) += gd * op.tip_gain * tau_known;
+  if (n > 2)
+    rv.segment(1, n - 2).array() += gd * (op.a_off * (x.head(n - 2) + x.tail(n - 2)).array() +
+                                          op.a_mid * x.segment(1, n - 2).array() + op.source);
+  rv(0) += gd * linear_row(op, lay, rw, 0, tau_known);
+  if (n > 1) rv(n - 1) += gd * linear_row(op, lay, rw, n - 1, tau_known);
   st.matrix.solve_in_place(rv);
   // rank-one feedback correction (Sherman-Morrison)
   if (u.a[ch] != nullptr || u.b[ch] != nullptr) {
@@ -116,6 +114,14 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
   return finish_step(m, d, u);
 }
 
+// the frozen nodes (outside the free range) of `from` into `to`
+void copy_frozen(const DistributedModel& m, const DistributedData& d, const Eigen::VectorXd& from, Eigen::VectorXd& to) {
+  const PlantLayout& lay = m.layouts[d.layout];
+  const int f = lay.first_free, rest = m.n_nodes - 1 - lay.last_free;
+  to.head(f) = from.head(f);
+  to.tail(rest) = from.tail(rest);
+}
+
 // the torque offset jumps between the previous step and this one (restart rule of SBDF2)
 bool torque_jumped(const DistributedModel& m, const DistributedData& d, const BoundaryTorque& u) {
   if (u.schedule != nullptr) return u.schedule->jumps_in(d.t - m.dt - u.schedule_t0, d.t - u.schedule_t0);
@@ -146,22 +152,16 @@ PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const Boun
   for (int ch = 0; ch < nc; ++ch) {
     const ImplicitStage& st = m.ops[d.layout][ch].bdf;
     const double gi = st.g / m.params[ch].I_rho;
-    double* w = d.w[ch].data() + f;
-    double* v = d.v[ch].data() + f;
-    double* wp = d.w_prev[ch].data() + f;
-    double* vp = d.v_prev[ch].data() + f;
-    const double* h = d.g1[ch].data() + f;
-    const double* hp = d.h_prev[ch].data() + f;
-    // one pass: (w, v) <- (Rw, Rv) in place, and (w_prev, v_prev) <- (w_n, v_n)
-    for (int k = 0; k < n; ++k) {
-      const double wn = w[k], vn = v[k];
-      w[k] = (4.0 * wn - wp[k]) * kThird;
-      v[k] = (4.0 * vn - vp[k]) * kThird + gi * (2.0 * h[k] - hp[k]);
-      wp[k] = wn;
-      vp[k] = vn;
-    }
-    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.w[ch], d.v[ch].segment(f, n), d.w[ch]))
-      return PlantStatus::kNonFinite;
+    auto W = d.w[ch].segment(f, n), V = d.v[ch].segment(f, n);
+    auto Wp = d.w_prev[ch].segment(f, n), Vp = d.v_prev[ch].segment(f, n);
+    auto Rw = d.rw[ch].segment(f, n), Rv = d.rv[ch].segment(f, n);
+    Rw = kThird * (4.0 * W - Wp);
+    Rv = kThird * (4.0 * V - Vp) + gi * (2.0 * d.g1[ch].segment(f, n) - d.h_prev[ch].segment(f, n));
+    Wp = W;
+    Vp = V;
+    copy_frozen(m, d, d.w[ch], d.rw[ch]);
+    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.rw[ch], Rv, d.w[ch])) return PlantStatus::kNonFinite;
+    V = Rv;
     d.g1[ch].swap(d.h_prev[ch]);
   }
   return finish_step(m, d, u);

@@ -85,6 +85,8 @@ struct ImplicitStage {
 struct ChannelOperator {
   // A = (EI D2 + sigma_C c) / I_rho on the free nodes (tridiagonal, the rows as described above)
   Eigen::VectorXd a_lower, a_diag, a_upper;  ///< (n_free)
+  double a_off = 0.0;          ///< = a_lower = a_upper on the interior rows 1..n_free-2 (uniform grid), 1/s^2
+  double a_mid = 0.0;          ///< = a_diag on every row, 1/s^2
   double left_coupling = 0.0;  ///< multiplies the frozen w[first_free - 1] into row 0 (Dirichlet left)
   double source = 0.0;         ///< constant term -sigma_C c w_r / I_rho on every free row
   double tip_gain = 0.0;       ///< 2 / (I_rho ds): the torque's contribution to w_tt at the last free node
