@@ -30,11 +30,13 @@ double linear_row(const ChannelOperator& op, const PlantLayout& lay, const Eigen
 // One implicit stage for one channel, on the free nodes (coefficient g = st.g):
 //   W = Rw + g V,  V = Rv + g (A W - beta V + source + left coupling + tip_gain e tau(W, V)).
 // rw: Rw over all nodes (frozen nodes hold their angles); rv: Rv on the free nodes, replaced by V;
-// W is written to the free part of wout (which may be rw itself). Returns false when the feedback makes the
-// stage singular.
+// W is written to the free part of wout (which may be rw itself). tau_end (if not null) receives tau(W, V):
+// with c = g a + b on the free nodes, tau = tau_known + c . V and the Sherman-Morrison scalar is exactly c . V
+// (frozen nodes: a . w is in tau_known, v = 0; exact only without a rigid locked suffix, which moves after the
+// stage). Returns false when the feedback makes the stage singular.
 bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch, double ts, const BoundaryTorque& u,
                     const ImplicitStage& st, const FeedbackCache& fb, const Eigen::VectorXd& rw,
-                    Eigen::Ref<Eigen::VectorXd> rv, Eigen::VectorXd& wout) {
+                    Eigen::Ref<Eigen::VectorXd> rv, Eigen::VectorXd& wout, double* tau_end = nullptr) {
   const PlantLayout& lay = m.layouts[d.layout];
   const ChannelOperator& op = m.ops[d.layout][ch];
   const int n = lay.n_free(), f = lay.first_free;
@@ -50,68 +52,49 @@ bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch,
   if (n > 1) rv(n - 1) += gd * linear_row(op, lay, rw, n - 1, tau_known);
   st.matrix.solve_in_place(rv);
   // rank-one feedback correction (Sherman-Morrison)
+  // (c . V0 + (c . u) s = s: V = V0 + s u has c . V = s)
+  double s = 0.0;
   if (u.a[ch] != nullptr || u.b[ch] != nullptr) {
     const double denom = 1.0 - fb.cu[ch];
     if (denom == 0.0 || !std::isfinite(denom)) return false;
-    rv += st.u * (fb.c[ch].head(n).dot(rv) / denom);
+    s = fb.c[ch].head(n).dot(rv) / denom;
+    rv += s * st.u;
   }
   wout.segment(f, n) = x + gd * rv;
+  if (tau_end != nullptr) *tau_end = tau_known + s;
   return true;
 }
 
-// rigid locked suffix follows the last free node; torque at the end of the step; guards
-PlantStatus finish_step(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
+// rigid locked suffix follows the last free node; torque at the end of the step (tau_stage: the last implicit
+// stage's, used when no suffix moved after it); guards
+PlantStatus finish_step(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u,
+                        const Channels* tau_stage = nullptr) {
   const PlantLayout& lay = m.layouts[d.layout];
   d.t += m.dt;
   PlantStatus st = PlantStatus::kOk;
+  const bool suffix = !lay.all_locked && lay.last_free + 1 < m.n_nodes;
   for (int ch = 0; ch < m.n_channels; ++ch) {
-    if (!lay.all_locked) {
+    if (suffix) {
       const int L = lay.last_free;
       for (int i = L + 1; i < m.n_nodes; ++i) {
         d.w[ch](i) = d.w[ch](L) + d.lock_ref[ch](i) - d.lock_ref[ch](L);
         d.v[ch](i) = d.v[ch](L);
       }
     }
-    double tau = offset_at(u, ch, d.t);
-    if (u.a[ch] != nullptr) tau += u.a[ch]->dot(d.w[ch]);
-    if (u.b[ch] != nullptr) tau += u.b[ch]->dot(d.v[ch]);
+    double tau = 0.0;
+    if (tau_stage != nullptr && !suffix) {
+      tau = (*tau_stage)[ch];
+    } else {
+      tau = offset_at(u, ch, d.t);
+      if (u.a[ch] != nullptr) tau += u.a[ch]->dot(d.w[ch]);
+      if (u.b[ch] != nullptr) tau += u.b[ch]->dot(d.v[ch]);
+    }
     d.tau[ch] = tau;
-    const double wmax = d.w[ch].cwiseAbs().maxCoeff(), vmax = d.v[ch].cwiseAbs().maxCoeff();
-    if (!std::isfinite(wmax) || !std::isfinite(vmax) || !std::isfinite(tau)) return PlantStatus::kNonFinite;
-    if (wmax > m.max_angle) st = PlantStatus::kDiverged;
+    // a NaN or inf anywhere makes a sum non-finite (a max may skip a NaN)
+    if (!std::isfinite(d.w[ch].sum() + d.v[ch].sum() + tau)) return PlantStatus::kNonFinite;
+    if (d.w[ch].cwiseAbs().maxCoeff() > m.max_angle) st = PlantStatus::kDiverged;
   }
   return st;
-}
-
-PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
-  const PlantLayout& lay = m.layouts[d.layout];
-  const int nc = m.n_channels, n = lay.n_free(), f = lay.first_free;
-  const double dt = m.dt, gd = kGamma * dt;
-  // stage 1: explicit gravity at the start state y_n = (w, v)
-  gravity_into(m, d.w[0], d.w[1], d.g1[0], d.g1[1]);
-  // stage 2: Y2 = y_n + dt g f_I(Y2) + dt g f_E(Y1); Y2 into (wk, vk)
-  for (int ch = 0; ch < nc; ++ch) {
-    const double inv = 1.0 / m.params[ch].I_rho;
-    auto V2 = d.vk[ch].segment(f, n);
-    V2 = d.v[ch].segment(f, n) + (gd * inv) * d.g1[ch].segment(f, n);
-    d.rv[ch].segment(f, n) = V2;  // Rv of stage 2, for I2 below
-    d.wk[ch] = d.w[ch];
-    if (!implicit_stage(m, d, ch, d.t + gd, u, m.ops[d.layout][ch].ars, d.fb_ars, d.w[ch], V2, d.wk[ch])) return PlantStatus::kNonFinite;
-    // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
-    d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) / gd;
-  }
-  gravity_into(m, d.wk[0], d.wk[1], d.g2[0], d.g2[1]);
-  // stage 3: Y3 = y_n + dt((1-g) f_I(Y2) + g f_I(Y3) + delta f_E(Y1) + (1-delta) f_E(Y2)); y_{n+1} = Y3
-  for (int ch = 0; ch < nc; ++ch) {
-    const double inv = 1.0 / m.params[ch].I_rho;
-    d.rw[ch] = d.w[ch];
-    d.rw[ch].segment(f, n) += (dt * (1.0 - kGamma)) * d.vk[ch].segment(f, n);
-    auto V3 = d.v[ch].segment(f, n);
-    V3 += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) + (kDelta * inv) * d.g1[ch].segment(f, n) +
-                ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
-    if (!implicit_stage(m, d, ch, d.t + dt, u, m.ops[d.layout][ch].ars, d.fb_ars, d.rw[ch], V3, d.w[ch])) return PlantStatus::kNonFinite;
-  }
-  return finish_step(m, d, u);
 }
 
 // the frozen nodes (outside the free range) of `from` into `to`
@@ -120,6 +103,54 @@ void copy_frozen(const DistributedModel& m, const DistributedData& d, const Eige
   const int f = lay.first_free, rest = m.n_nodes - 1 - lay.last_free;
   to.head(f) = from.head(f);
   to.tail(rest) = from.tail(rest);
+}
+
+PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
+  const PlantLayout& lay = m.layouts[d.layout];
+  const int nc = m.n_channels, n = lay.n_free(), f = lay.first_free;
+  const double dt = m.dt, gd = kGamma * dt;
+  Channels tau{0.0, 0.0};
+  // stage 1: explicit gravity at the start state y_n = (w, v)
+  gravity_into(m, d.w[0], d.w[1], d.g1[0], d.g1[1]);
+  // stage 2: Y2 = y_n + dt g f_I(Y2) + dt g f_E(Y1); Y2 into (wk, vk)
+  for (int ch = 0; ch < nc; ++ch) {
+    const double inv = 1.0 / m.params[ch].I_rho;
+    auto V2 = d.vk[ch].segment(f, n);
+    V2 = d.v[ch].segment(f, n) + (gd * inv) * d.g1[ch].segment(f, n);
+    d.rv[ch].segment(f, n) = V2;  // Rv of stage 2, for I2 below
+    copy_frozen(m, d, d.w[ch], d.wk[ch]);
+    if (!implicit_stage(m, d, ch, d.t + gd, u, m.ops[d.layout][ch].ars, d.fb_ars, d.w[ch], V2, d.wk[ch]))
+      return PlantStatus::kNonFinite;
+    // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
+    d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) * (1.0 / gd);
+  }
+  gravity_into(m, d.wk[0], d.wk[1], d.g2[0], d.g2[1]);
+  // stage 3: Y3 = y_n + dt((1-g) f_I(Y2) + g f_I(Y3) + delta f_E(Y1) + (1-delta) f_E(Y2)); y_{n+1} = Y3
+  for (int ch = 0; ch < nc; ++ch) {
+    const double inv = 1.0 / m.params[ch].I_rho;
+    copy_frozen(m, d, d.w[ch], d.rw[ch]);
+    d.rw[ch].segment(f, n) = d.w[ch].segment(f, n) + (dt * (1.0 - kGamma)) * d.vk[ch].segment(f, n);
+    auto V3 = d.v[ch].segment(f, n);
+    V3 += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) + (kDelta * inv) * d.g1[ch].segment(f, n) +
+                ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
+    if (!implicit_stage(m, d, ch, d.t + dt, u, m.ops[d.layout][ch].ars, d.fb_ars, d.rw[ch], V3, d.w[ch], &tau[ch]))
+      return PlantStatus::kNonFinite;
+  }
+  return finish_step(m, d, u, &tau);
+}
+
+// One pass over the free nodes of a channel: (w, v) <- (Rw, Rv) of SBDF2 in place, (w_prev, v_prev) <- (w, v).
+// gi = g / I_rho. The six arrays are distinct (restrict: the compiler vectorises the pass).
+void bdf2_history_pass(double* __restrict w, double* __restrict v, double* __restrict wp, double* __restrict vp,
+                       const double* __restrict h, const double* __restrict hp, int n, double gi) {
+  constexpr double kThird = 1.0 / 3.0;
+  for (int k = 0; k < n; ++k) {
+    const double wn = w[k], vn = v[k];
+    w[k] = (4.0 * wn - wp[k]) * kThird;
+    v[k] = (4.0 * vn - vp[k]) * kThird + gi * (2.0 * h[k] - hp[k]);
+    wp[k] = wn;
+    vp[k] = vn;
+  }
 }
 
 // the torque offset jumps between the previous step and this one (restart rule of SBDF2)
@@ -148,23 +179,16 @@ PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const Boun
     return st;
   }
   gravity_into(m, d.w[0], d.w[1], d.g1[0], d.g1[1]);
-  constexpr double kThird = 1.0 / 3.0;
+  Channels tau{0.0, 0.0};
   for (int ch = 0; ch < nc; ++ch) {
     const ImplicitStage& st = m.ops[d.layout][ch].bdf;
-    const double gi = st.g / m.params[ch].I_rho;
-    auto W = d.w[ch].segment(f, n), V = d.v[ch].segment(f, n);
-    auto Wp = d.w_prev[ch].segment(f, n), Vp = d.v_prev[ch].segment(f, n);
-    auto Rw = d.rw[ch].segment(f, n), Rv = d.rv[ch].segment(f, n);
-    Rw = kThird * (4.0 * W - Wp);
-    Rv = kThird * (4.0 * V - Vp) + gi * (2.0 * d.g1[ch].segment(f, n) - d.h_prev[ch].segment(f, n));
-    Wp = W;
-    Vp = V;
-    copy_frozen(m, d, d.w[ch], d.rw[ch]);
-    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.rw[ch], Rv, d.w[ch])) return PlantStatus::kNonFinite;
-    V = Rv;
+    bdf2_history_pass(d.w[ch].data() + f, d.v[ch].data() + f, d.w_prev[ch].data() + f, d.v_prev[ch].data() + f,
+                      d.g1[ch].data() + f, d.h_prev[ch].data() + f, n, st.g / m.params[ch].I_rho);
+    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.w[ch], d.v[ch].segment(f, n), d.w[ch], &tau[ch]))
+      return PlantStatus::kNonFinite;
     d.g1[ch].swap(d.h_prev[ch]);
   }
-  return finish_step(m, d, u);
+  return finish_step(m, d, u, &tau);
 }
 
 // RK4 right-hand side at (wk, vk, t): stage k derivatives into kw[k], kv[k] (free nodes only).
