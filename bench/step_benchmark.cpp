@@ -24,7 +24,7 @@ void plant_step(benchmark::State& state, IntegratorScheme scheme) {
   p.segments = {1.0};
   IntegratorSpec integ;
   integ.scheme = scheme;
-  integ.dt = scheme == IntegratorScheme::kArs222 ? 1e-3 : 1e-4;
+  integ.dt = scheme == IntegratorScheme::kRk4 ? 1e-4 : 1e-3;
   const DistributedModel m = compile_distributed(p, integ, {{}});
   DistributedData d = make_distributed_data(m);
   BoundaryTorque u;
@@ -37,13 +37,15 @@ void plant_step(benchmark::State& state, IntegratorScheme scheme) {
                                                        benchmark::Counter::kIsRate);
 }
 void BM_PlantStepArs222(benchmark::State& s) { plant_step(s, IntegratorScheme::kArs222); }
+void BM_PlantStepSbdf2(benchmark::State& s) { plant_step(s, IntegratorScheme::kSbdf2); }
 void BM_PlantStepRk4(benchmark::State& s) { plant_step(s, IntegratorScheme::kRk4); }
 BENCHMARK(BM_PlantStepArs222)->RangeMultiplier(2)->Range(24, 1536);
+BENCHMARK(BM_PlantStepSbdf2)->RangeMultiplier(2)->Range(24, 1536);
 BENCHMARK(BM_PlantStepRk4)->RangeMultiplier(2)->Range(24, 1536);
 
 // the default scenario (Sequence 1, N = 96, dt = 1 ms, continuous Theorem 1 law): 4 simulated seconds
-void BM_DefaultScenario4s(benchmark::State& state) {
-  const Model m = compile(default_spec());
+void run_4s(benchmark::State& state, const ScenarioSpec& spec) {
+  const Model m = compile(spec);
   for (auto _ : state) {
     Data d = make_data(m);
     while (step(m, d) == RunStatus::kRunning) {
@@ -53,7 +55,19 @@ void BM_DefaultScenario4s(benchmark::State& state) {
   state.counters["real_time_factor"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * m.t_end, benchmark::Counter::kIsRate);
 }
+void BM_DefaultScenario4s(benchmark::State& state) { run_4s(state, default_spec()); }
 BENCHMARK(BM_DefaultScenario4s)->Unit(benchmark::kMillisecond);
+
+// the same with each IMEX scheme named explicitly (whatever the default is)
+void default_with(benchmark::State& state, IntegratorScheme scheme) {
+  ScenarioSpec s = default_spec();
+  s.integrator.scheme = scheme;
+  run_4s(state, s);
+}
+void BM_DefaultScenario4sArs222(benchmark::State& s) { default_with(s, IntegratorScheme::kArs222); }
+void BM_DefaultScenario4sSbdf2(benchmark::State& s) { default_with(s, IntegratorScheme::kSbdf2); }
+BENCHMARK(BM_DefaultScenario4sArs222)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DefaultScenario4sSbdf2)->Unit(benchmark::kMillisecond);
 
 // the same closed loop with a sampled controller at 10 kHz and dt = 0.1 ms (the digital implementation)
 void BM_Sequence1Sampled10kHz(benchmark::State& state) {

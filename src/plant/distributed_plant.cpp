@@ -171,7 +171,7 @@ DistributedData make_distributed_data(const DistributedModel& m) {
     d.v[ch] = Eigen::VectorXd::Zero(n);
     d.lock_ref[ch] = d.w[ch];
     d.h[ch] = Eigen::VectorXd::Zero(n);
-    for (auto* x : {&d.rw[ch], &d.rv[ch], &d.i2[ch], &d.g1[ch], &d.g2[ch], &d.wk[ch], &d.vk[ch], &d.fb_ars.c[ch],
+    for (auto* x : {&d.rv[ch], &d.i2[ch], &d.g1[ch], &d.g2[ch], &d.wk[ch], &d.vk[ch], &d.fb_ars.c[ch],
                     &d.fb_bdf.c[ch], &d.w_prev[ch], &d.v_prev[ch], &d.h_prev[ch]})
       *x = Eigen::VectorXd::Zero(n);
     for (int k = 0; k < 4; ++k) {

@@ -27,29 +27,38 @@ double linear_row(const ChannelOperator& op, const PlantLayout& lay, const Eigen
   return r;
 }
 
+// V <- V0 + s u, W <- Rw + g V on the free nodes (w holds Rw on entry); distinct arrays (vectorised pass)
+void stage_update(double* __restrict v, const double* __restrict u, double* __restrict w, int n, double s, double g) {
+  for (int k = 0; k < n; ++k) {
+    const double vk = v[k] + s * u[k];
+    v[k] = vk;
+    w[k] += g * vk;
+  }
+}
+
 // One implicit stage for one channel, on the free nodes (coefficient g = st.g):
 //   W = Rw + g V,  V = Rv + g (A W - beta V + source + left coupling + tip_gain e tau(W, V)).
-// rw: Rw over all nodes (frozen nodes hold their angles); rv: Rv on the free nodes, replaced by V;
-// W is written to the free part of wout (which may be rw itself). tau_end (if not null) receives tau(W, V):
-// with c = g a + b on the free nodes, tau = tau_known + c . V and the Sherman-Morrison scalar is exactly c . V
-// (frozen nodes: a . w is in tau_known, v = 0; exact only without a rigid locked suffix, which moves after the
-// stage). Returns false when the feedback makes the stage singular.
+// w: Rw over all nodes on entry (frozen nodes hold their angles), W on the free nodes on return; rv: Rv on the
+// free nodes, replaced by V. tau_end (if not null) receives tau(W, V): with c = g a + b on the free nodes,
+// tau = tau_known + c . V and the Sherman-Morrison scalar s is exactly c . V (frozen nodes: a . w is in
+// tau_known, v = 0; exact only without a rigid locked suffix, which moves after the stage). Returns false when
+// the feedback makes the stage singular.
 bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch, double ts, const BoundaryTorque& u,
-                    const ImplicitStage& st, const FeedbackCache& fb, const Eigen::VectorXd& rw,
-                    Eigen::Ref<Eigen::VectorXd> rv, Eigen::VectorXd& wout, double* tau_end = nullptr) {
+                    const ImplicitStage& st, const FeedbackCache& fb, Eigen::VectorXd& w, Eigen::Ref<Eigen::VectorXd> rv,
+                    double* tau_end = nullptr) {
   const PlantLayout& lay = m.layouts[d.layout];
   const ChannelOperator& op = m.ops[d.layout][ch];
   const int n = lay.n_free(), f = lay.first_free;
   const double gd = st.g;
   double tau_known = offset_at(u, ch, ts);
-  if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(rw);
+  if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(w);
   // z = Rv + gd (A Rw + constant terms): the uniform interior rows in one pass, the two end rows in full
-  const auto x = rw.segment(f, n);
+  const auto x = w.segment(f, n);
   if (n > 2)
     rv.segment(1, n - 2).array() += gd * (op.a_off * (x.head(n - 2) + x.tail(n - 2)).array() +
                                           op.a_mid * x.segment(1, n - 2).array() + op.source);
-  rv(0) += gd * linear_row(op, lay, rw, 0, tau_known);
-  if (n > 1) rv(n - 1) += gd * linear_row(op, lay, rw, n - 1, tau_known);
+  rv(0) += gd * linear_row(op, lay, w, 0, tau_known);
+  if (n > 1) rv(n - 1) += gd * linear_row(op, lay, w, n - 1, tau_known);
   st.matrix.solve_in_place(rv);
   // rank-one feedback correction (Sherman-Morrison)
   // (c . V0 + (c . u) s = s: V = V0 + s u has c . V = s)
@@ -58,9 +67,8 @@ bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch,
     const double denom = 1.0 - fb.cu[ch];
     if (denom == 0.0 || !std::isfinite(denom)) return false;
     s = fb.c[ch].head(n).dot(rv) / denom;
-    rv += s * st.u;
   }
-  wout.segment(f, n) = x + gd * rv;
+  stage_update(rv.data(), st.u.data(), w.data() + f, n, s, gd);
   if (tau_end != nullptr) *tau_end = tau_known + s;
   return true;
 }
@@ -97,14 +105,6 @@ PlantStatus finish_step(const DistributedModel& m, DistributedData& d, const Bou
   return st;
 }
 
-// the frozen nodes (outside the free range) of `from` into `to`
-void copy_frozen(const DistributedModel& m, const DistributedData& d, const Eigen::VectorXd& from, Eigen::VectorXd& to) {
-  const PlantLayout& lay = m.layouts[d.layout];
-  const int f = lay.first_free, rest = m.n_nodes - 1 - lay.last_free;
-  to.head(f) = from.head(f);
-  to.tail(rest) = from.tail(rest);
-}
-
 PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
   const PlantLayout& lay = m.layouts[d.layout];
   const int nc = m.n_channels, n = lay.n_free(), f = lay.first_free;
@@ -118,8 +118,8 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
     auto V2 = d.vk[ch].segment(f, n);
     V2 = d.v[ch].segment(f, n) + (gd * inv) * d.g1[ch].segment(f, n);
     d.rv[ch].segment(f, n) = V2;  // Rv of stage 2, for I2 below
-    copy_frozen(m, d, d.w[ch], d.wk[ch]);
-    if (!implicit_stage(m, d, ch, d.t + gd, u, m.ops[d.layout][ch].ars, d.fb_ars, d.w[ch], V2, d.wk[ch]))
+    d.wk[ch] = d.w[ch];
+    if (!implicit_stage(m, d, ch, d.t + gd, u, m.ops[d.layout][ch].ars, d.fb_ars, d.wk[ch], V2))
       return PlantStatus::kNonFinite;
     // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
     d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) * (1.0 / gd);
@@ -128,12 +128,11 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
   // stage 3: Y3 = y_n + dt((1-g) f_I(Y2) + g f_I(Y3) + delta f_E(Y1) + (1-delta) f_E(Y2)); y_{n+1} = Y3
   for (int ch = 0; ch < nc; ++ch) {
     const double inv = 1.0 / m.params[ch].I_rho;
-    copy_frozen(m, d, d.w[ch], d.rw[ch]);
-    d.rw[ch].segment(f, n) = d.w[ch].segment(f, n) + (dt * (1.0 - kGamma)) * d.vk[ch].segment(f, n);
+    d.w[ch].segment(f, n) += (dt * (1.0 - kGamma)) * d.vk[ch].segment(f, n);  // Rw of stage 3, in place
     auto V3 = d.v[ch].segment(f, n);
     V3 += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) + (kDelta * inv) * d.g1[ch].segment(f, n) +
                 ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
-    if (!implicit_stage(m, d, ch, d.t + dt, u, m.ops[d.layout][ch].ars, d.fb_ars, d.rw[ch], V3, d.w[ch], &tau[ch]))
+    if (!implicit_stage(m, d, ch, d.t + dt, u, m.ops[d.layout][ch].ars, d.fb_ars, d.w[ch], V3, &tau[ch]))
       return PlantStatus::kNonFinite;
   }
   return finish_step(m, d, u, &tau);
@@ -184,7 +183,7 @@ PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const Boun
     const ImplicitStage& st = m.ops[d.layout][ch].bdf;
     bdf2_history_pass(d.w[ch].data() + f, d.v[ch].data() + f, d.w_prev[ch].data() + f, d.v_prev[ch].data() + f,
                       d.g1[ch].data() + f, d.h_prev[ch].data() + f, n, st.g / m.params[ch].I_rho);
-    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.w[ch], d.v[ch].segment(f, n), d.w[ch], &tau[ch]))
+    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.w[ch], d.v[ch].segment(f, n), &tau[ch]))
       return PlantStatus::kNonFinite;
     d.g1[ch].swap(d.h_prev[ch]);
   }

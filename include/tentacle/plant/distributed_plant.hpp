@@ -151,7 +151,7 @@ struct DistributedData {
   bool history = false;
   Channels offset_prev{0.0, 0.0};        ///< held torque offset of the last step (a change restarts SBDF2)
   // workspace
-  std::array<Eigen::VectorXd, 2> rw, rv, i2, g1, g2, wk, vk;
+  std::array<Eigen::VectorXd, 2> rv, i2, g1, g2, wk, vk;
   std::array<std::array<Eigen::VectorXd, 4>, 2> kw, kv;  // RK4 stages
   std::array<Eigen::VectorXd, 2> h;      ///< gravity term h at the nodes (n_nodes), N
 };
