@@ -3,8 +3,10 @@
 // (integrator.scheme = ars222 and sbdf2, both at the files' dt = 1 ms).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 
 #include "sim_test_util.hpp"
 
@@ -91,37 +93,60 @@ TEST_P(ReferenceResults, ProblemBCoilOnThePde) {
   EXPECT_NEAR(d.plant.w[0](96) / 15.5, 1.0, kTol);
 }
 
+// max |omega| difference on the coarse nodes (all channels) between `file` as given (N = 96, dt = 1 ms, the
+// scheme under test) and N = 384, dt = 0.1 ms (ARS222), every 50 steps from 0.2 s after each phase start on
+struct Difference {
+  double worst = 0.0, worst_t = 0.0, final = 0.0;
+  int worst_node = 0;
+};
+Difference difference_to_converged(const std::string& file, const std::string& scheme) {
+  const Model coarse = compile(load_repo_scenario(file, {scheme}));
+  const Model fine =
+      compile(load_repo_scenario(file, {"plant.nodes=384", "integrator.dt=1e-4", "integrator.scheme=ars222"}));
+  Data dc = make_data(coarse), df = make_data(fine);
+  Difference r;
+  auto diff = [&](int ch, int i) { return std::abs(dc.plant.w[ch](i) - df.plant.w[ch](4 * i)); };
+  while (step(coarse, dc) == RunStatus::kRunning || dc.status == RunStatus::kFinished) {
+    for (int k = 0; k < 10; ++k) step(fine, df);
+    if (dc.step % 50 == 0 && dc.plant.t - coarse.phases[dc.phase].t_start >= 0.2 - 1e-12)
+      for (int ch = 0; ch < coarse.plant.n_channels; ++ch)
+        for (int i = 0; i <= 96; ++i)
+          if (diff(ch, i) > r.worst) {
+            r.worst = diff(ch, i);
+            r.worst_t = dc.plant.t;
+            r.worst_node = i;
+          }
+    if (dc.status == RunStatus::kFinished) break;
+  }
+  EXPECT_EQ(dc.status, RunStatus::kFinished) << dc.message;
+  for (int ch = 0; ch < coarse.plant.n_channels; ++ch)
+    for (int i = 0; i <= 96; ++i) r.final = std::max(r.final, diff(ch, i));
+  return r;
+}
+
 TEST_P(Accuracy, DefaultDiscretisationWithinOneMilliradianOfAConvergedRun) {
   // N = 96, dt = 1 ms against N = 384, dt = 0.1 ms: max |theta| difference on the coarse nodes from t = 0.2 s on.
   // Before that the law's initial torque step (tau(0) = tau_d + G k1 Delta omega~(0) = -8.6 N m) sends a damped
   // wave front down the arm, which any grid resolves only to first order (measured with tentacle run: 0.03 rad
   // at N = 96 and 0.008 rad at N = 384 at t = 0.02 s, the same at dt = 1e-4 s: a spatial error, not a temporal one).
-  const Model coarse = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {scheme()}));
-  const Model fine = compile(load_repo_scenario("scenarios/paper/seq1.yaml", {"plant.nodes=384", "integrator.dt=1e-4",
-                                                                                   "integrator.scheme=ars222"}));
-  Data dc = make_data(coarse), df = make_data(fine);
-  double worst = 0.0, worst_t = 0.0;
-  int worst_node = 0;
-  while (step(coarse, dc) == RunStatus::kRunning || dc.status == RunStatus::kFinished) {
-    for (int k = 0; k < 10; ++k) step(fine, df);
-    if (dc.step % 50 == 0 && dc.plant.t >= 0.2 - 1e-12)
-      for (int i = 0; i <= 96; ++i) {
-        const double e = std::abs(dc.plant.w[0](i) - df.plant.w[0](4 * i));
-        if (e > worst) {
-          worst = e;
-          worst_t = dc.plant.t;
-          worst_node = i;
-        }
-      }
-    if (dc.status == RunStatus::kFinished) break;
+  const Difference r = difference_to_converged("scenarios/paper/seq1.yaml", scheme());
+  EXPECT_LT(r.worst, 1e-3) << "worst " << r.worst << " rad at t = " << r.worst_t << " s, node " << r.worst_node;
+  EXPECT_LT(r.final, 1e-4);
+  RecordProperty("max_difference_rad", std::to_string(r.worst));
+  RecordProperty("at", "t = " + std::to_string(r.worst_t) + " s, node " + std::to_string(r.worst_node));
+  RecordProperty("final_difference_rad", std::to_string(r.final));
+}
+
+TEST_P(Accuracy, Sequence2AndProblemBWithinOneMilliradianOfAConvergedRun) {
+  // the same measure on the other paper scenarios; Sequence 2's lock and new law at t = 4 s start a second
+  // wave front (0.008 rad at 4.05 s with either scheme), so its first 0.2 s are left out as well
+  for (const char* file : {"scenarios/paper/seq2.yaml", "scenarios/paper/problem_b_coil.yaml"}) {
+    const Difference r = difference_to_converged(file, scheme());
+    EXPECT_LT(r.worst, 1e-3) << file << ": worst " << r.worst << " rad at t = " << r.worst_t << " s, node "
+                             << r.worst_node;
+    EXPECT_LT(r.final, 1e-4) << file;
+    RecordProperty(std::string("max_difference_rad ") + file, std::to_string(r.worst));
   }
-  EXPECT_LT(worst, 1e-3) << "worst " << worst << " rad at t = " << worst_t << " s, node " << worst_node;
-  double final_err = 0.0;
-  for (int i = 0; i <= 96; ++i) final_err = std::max(final_err, std::abs(dc.plant.w[0](i) - df.plant.w[0](4 * i)));
-  EXPECT_LT(final_err, 1e-4);
-  RecordProperty("max_difference_rad", std::to_string(worst));
-  RecordProperty("at", "t = " + std::to_string(worst_t) + " s, node " + std::to_string(worst_node));
-  RecordProperty("final_difference_rad", std::to_string(final_err));
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, ReferenceResults, ::testing::Values("ars222", "sbdf2"));
