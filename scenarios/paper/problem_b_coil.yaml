@@ -24,7 +24,7 @@ plant:
   vertebrae: 24
   nodes: 96
   initial: {kind: straight}
-integrator: {scheme: ars222, dt: 1.0e-3}
+integrator: {scheme: sbdf2, dt: 1.0e-3}
 sensors:
   angle_network: {enabled: false}
   tip_curvature: {length: 0.0}

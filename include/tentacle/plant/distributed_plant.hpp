@@ -98,7 +98,7 @@ struct ChannelOperator {
 /// Immutable description of the distributed plant: grid, coefficients, one operator set per lock pattern.
 struct DistributedModel {
   PlantSpec spec;                       ///< the validated plant section
-  IntegratorScheme scheme = IntegratorScheme::kArs222;
+  IntegratorScheme scheme = IntegratorScheme::kSbdf2;
   double dt = 1e-3;                     ///< s
   double max_angle = 1e3;               ///< rad: divergence guard
   int n_channels = 1;                   ///< 1 (planar: theta) or 2 (theta, q)

@@ -85,7 +85,7 @@ struct PlantSpec {
 
 /// Time stepping and the numerical-failure guard.
 struct IntegratorSpec {
-  IntegratorScheme scheme = IntegratorScheme::kArs222;
+  IntegratorScheme scheme = IntegratorScheme::kSbdf2;  ///< SBDF2: half ARS222's cost at the same accuracy target
   double dt = 1.0e-3;           ///< s, > 0; every phase duration and sample period is a multiple of it
   double max_angle = 1.0e3;     ///< |omega| above this (rad) stops the run as diverged
 
