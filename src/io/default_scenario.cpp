@@ -25,7 +25,7 @@ plant:
   vertebrae: 24
   nodes: 96
   initial: {kind: straight}
-integrator: {scheme: ars222, dt: 1.0e-3}
+integrator: {scheme: sbdf2, dt: 1.0e-3}
 sensors:
   angle_network: {positions: [0.0, 0.5, 1.0], width: 0.12012, reading: integral}
   tip_curvature: {length: 0.0}

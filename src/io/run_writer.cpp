@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "tentacle/io/scenario_yaml.hpp"
+#include "tentacle/scenario/enum_names.hpp"
 #include "tentacle/sim/monitor.hpp"
 
 namespace tentacle {
@@ -208,7 +209,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
        {{"channels", nc},
         {"nodes", model.plant.n_nodes},
         {"dt", dt},
-        {"scheme", spec.integrator.scheme == IntegratorScheme::kArs222 ? "ars222" : "rk4"}}}};
+        {"scheme", std::string(enum_name(spec.integrator.scheme))}}}};
   if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
   std::ofstream js(dir / "summary.json", std::ios::binary);
   if (!js) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
