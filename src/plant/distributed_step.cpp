@@ -60,8 +60,7 @@ bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch,
   rv(0) += gd * linear_row(op, lay, w, 0, tau_known);
   if (n > 1) rv(n - 1) += gd * linear_row(op, lay, w, n - 1, tau_known);
   st.matrix.solve_in_place(rv);
-  // rank-one feedback correction (Sherman-Morrison)
-  // (c . V0 + (c . u) s = s: V = V0 + s u has c . V = s)
+  // rank-one feedback correction (Sherman-Morrison): V = V0 + s u, s = c . V0 / (1 - c . u), so c . V = s
   double s = 0.0;
   if (u.a[ch] != nullptr || u.b[ch] != nullptr) {
     const double denom = 1.0 - fb.cu[ch];

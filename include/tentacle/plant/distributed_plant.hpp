@@ -36,8 +36,10 @@
 /// BDF2, A-stable with R(inf) = 0 (both roots of (3 - 2z) x^2 - 4 x + 1 = 0 tend to 0 as z -> -inf), so the
 /// very stiff modes of the feedback through a tip curvature sensor (Problem B: eigenvalues near -3.7e7 1/s
 /// at N = 96, dt = 1 ms gives z = -3.7e4) are damped in one step, like ARS222's; the explicit part is the
-/// smooth, weak gravity term. Its error constant is larger than ARS222's (both order 2); the reference and
-/// accuracy tests of the paper scenarios hold for both at dt = 1 ms (tests/sim/reference_test.cpp).
+/// smooth, weak gravity term. Its error constant is larger (BDF2's principal root is e^z + z^3/3 + ...) and
+/// its temporal error about 8x ARS222's at equal dt (tests/sim/temporal_order_test.cpp), yet far below the
+/// spatial error at N = 96: the paper scenarios stay within 1 mrad of a converged run at dt = 1 ms
+/// (tests/sim/reference_test.cpp), so it is the default (scenario_spec.hpp).
 /// Restart rule: BDF2 needs y_{n-1}, h(w_{n-1}) from a smooth solution of the SAME system. The history lives
 /// in DistributedData (w_prev, v_prev, h_prev, preallocated) and is dropped by make_distributed_data,
 /// set_layout, set_feedback and restart_history (phase changes, new law, state edited by hand), and by a
@@ -45,6 +47,8 @@
 /// differs from the previous step's, or a schedule step (`TorqueSchedule::jumps_in`) inside the previous
 /// step. A step without history is one ARS222 step (second order, one-step), which then fills the history.
 /// So a sampled controller that issues a new command every step makes every step an ARS222 step.
+/// Both IMEX schemes return the end-of-step torque from the last stage's Sherman-Morrison scalar (no extra
+/// pass) unless a rigid locked suffix moved after the stage.
 ///
 /// `IntegratorScheme::kRk4` is classical explicit RK4 for cross-checks (stable only for small dt).
 
