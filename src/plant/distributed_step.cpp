@@ -1,6 +1,7 @@
-// Time stepping of the distributed plant: ARS(2,2,2) IMEX and explicit RK4 (see distributed_plant.hpp).
+// Time stepping of the distributed plant: ARS(2,2,2) and SBDF2 IMEX, explicit RK4 (see distributed_plant.hpp).
 #include <cmath>
 
+#include "distributed_gravity.hpp"
 #include "tentacle/plant/distributed_plant.hpp"
 
 namespace tentacle {
@@ -9,92 +10,6 @@ namespace {
 
 const double kGamma = 1.0 - 1.0 / std::sqrt(2.0);
 const double kDelta = 1.0 - 1.0 / (2.0 * kGamma);
-constexpr double kRest = 1.5707963267948966;
-
-// cos and sin of theta_i along the arm by rotation: with d = theta_{i+1} - theta_i small (|d| <= 0.25 rad),
-// cos/sin of d from their Taylor series to degree 12/13 (truncation < 3e-17) and the addition theorem, which
-// costs a few flops instead of a libm call; larger steps fall back to std::cos/std::sin. Round-off grows like
-// i * eps (1e-14 at 100 nodes), far below the discretisation error.
-struct CosineWalk {
-  double c, s;
-  explicit CosineWalk(double th) : c(std::cos(th)), s(std::sin(th)) {}
-  void advance(double from, double to) {
-    const double d = to - from;
-    if (std::abs(d) > 0.25) {
-      c = std::cos(to);
-      s = std::sin(to);
-      return;
-    }
-    const double d2 = d * d;
-    // cos d = 1 - d^2/2! + ... - d^12/12!; sin d = d (1 - d^2/3! + ... + d^12/13!)
-    const double cd = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 +
-                      d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600))))));
-    const double sd = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880 +
-                      d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800)))))));
-    const double cn = c * cd - s * sd, sn = s * cd + c * sd;
-    c = cn;
-    s = sn;
-  }
-};
-
-// h(w) at every node for the arrays given (gravity_into mirrors compute_gravity without touching d.w).
-void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
-                  Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
-  const auto& p = m.spec;
-  const int n = m.n_nodes;
-  const bool planar = m.n_channels == 1;
-  if (p.gravity == GravityModel::kOff) {
-    ht.setZero();
-    hq.setZero();
-    return;
-  }
-  if (planar) {  // q = pi/2: only cos(theta) is needed, by the rotation recurrence along the arm
-    CosineWalk walk(wt(0));
-    if (p.gravity == GravityModel::kPaper) {
-      const double k = p.rho_b * p.g * p.area, half = 0.5 * m.ds;
-      double acc = 0.0, prev = walk.c;
-      ht(0) = 0.0;
-      for (int i = 1; i < n; ++i) {
-        walk.advance(wt(i - 1), wt(i));
-        acc += half * (prev + walk.c);
-        prev = walk.c;
-        ht(i) = k * acc;
-      }
-    } else {
-      const double k = p.rho_b * p.g;
-      for (int i = 0; i < n; ++i) {
-        if (i > 0) walk.advance(wt(i - 1), wt(i));
-        ht(i) = -k * (p.length - m.s(i)) * walk.c;
-      }
-    }
-    hq.setZero();
-    return;
-  }
-  if (p.gravity == GravityModel::kPaper) {
-    const double k = p.rho_b * p.g * p.area;
-    double acc_t = 0.0, acc_q = 0.0, prev_t = 0.0, prev_q = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
-      const double ft = ct * sq, fq = st * cq;
-      if (i > 0) {
-        acc_t += 0.5 * m.ds * (prev_t + ft);
-        acc_q += 0.5 * m.ds * (prev_q + fq);
-      }
-      prev_t = ft;
-      prev_q = fq;
-      ht(i) = k * acc_t;
-      hq(i) = k * acc_q;
-    }
-    return;
-  }
-  const double k = p.rho_b * p.g;
-  for (int i = 0; i < n; ++i) {
-    const double ct = std::cos(wt(i)), st = std::sin(wt(i)), cq = std::cos(wq(i)), sq = std::sin(wq(i));
-    const double arm = p.length - m.s(i);
-    ht(i) = -k * arm * ct * sq;
-    hq(i) = -k * arm * st * cq;
-  }
-}
 
 double offset_at(const BoundaryTorque& u, int ch, double t) {
   return u.schedule != nullptr ? u.schedule->eval(ch, t - u.schedule_t0) : u.offset[ch];
@@ -112,58 +27,79 @@ double linear_row(const ChannelOperator& op, const PlantLayout& lay, const Eigen
   return r;
 }
 
-// Implicit stage of ARS222 for one channel, on the free nodes:
-//   W = Rw + gd V,  V = Rv + gd (A W - beta V + source + left coupling + tip_gain e tau(W, V)).
-// rw: Rw over all nodes (frozen nodes hold their angles); rv: Rv on the free nodes, replaced by V;
-// W is written to the free part of wout. Returns false when the feedback makes the stage singular.
+// V <- V0 + s u, W <- Rw + g V on the free nodes (w holds Rw on entry); distinct arrays (vectorised pass)
+void stage_update(double* __restrict v, const double* __restrict u, double* __restrict w, int n, double s, double g) {
+  for (int k = 0; k < n; ++k) {
+    const double vk = v[k] + s * u[k];
+    v[k] = vk;
+    w[k] += g * vk;
+  }
+}
+
+// One implicit stage for one channel, on the free nodes (coefficient g = st.g):
+//   W = Rw + g V,  V = Rv + g (A W - beta V + source + left coupling + tip_gain e tau(W, V)).
+// w: Rw over all nodes on entry (frozen nodes hold their angles), W on the free nodes on return; rv: Rv on the
+// free nodes, replaced by V. tau_end (if not null) receives tau(W, V): with c = g a + b on the free nodes,
+// tau = tau_known + c . V and the Sherman-Morrison scalar s is exactly c . V (frozen nodes: a . w is in
+// tau_known, v = 0; exact only without a rigid locked suffix, which moves after the stage). Returns false when
+// the feedback makes the stage singular.
 bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch, double ts, const BoundaryTorque& u,
-                    const Eigen::VectorXd& rw, Eigen::Ref<Eigen::VectorXd> rv, Eigen::VectorXd& wout) {
+                    const ImplicitStage& st, const FeedbackCache& fb, Eigen::VectorXd& w, Eigen::Ref<Eigen::VectorXd> rv,
+                    double* tau_end = nullptr) {
   const PlantLayout& lay = m.layouts[d.layout];
   const ChannelOperator& op = m.ops[d.layout][ch];
   const int n = lay.n_free(), f = lay.first_free;
-  const double gd = kGamma * m.dt;
+  const double gd = st.g;
   double tau_known = offset_at(u, ch, ts);
-  if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(rw);
-  // z = Rv + gd (A Rw + constant terms), as whole-segment expressions
-  const auto x = rw.segment(f, n);
-  rv.array() += gd * (op.a_diag.array() * x.array() + op.source);
-  if (n > 1) {
-    rv.tail(n - 1).array() += gd * op.a_lower.tail(n - 1).array() * x.head(n - 1).array();
-    rv.head(n - 1).array() += gd * op.a_upper.head(n - 1).array() * x.tail(n - 1).array();
-  }
-  if (!lay.neumann_left) rv(0) += gd * op.left_coupling * rw(f - 1);
-  rv(n - 1) += gd * op.tip_gain * tau_known;
-  op.stage.solve_in_place(rv);
-  // rank-one feedback correction (Sherman-Morrison)
+  if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(w);
+  // z = Rv + gd (A Rw + constant terms): the uniform interior rows in one pass, the two end rows in full
+  const auto x = w.segment(f, n);
+  if (n > 2)
+    rv.segment(1, n - 2).array() += gd * (op.a_off * (x.head(n - 2) + x.tail(n - 2)).array() +
+                                          op.a_mid * x.segment(1, n - 2).array() + op.source);
+  rv(0) += gd * linear_row(op, lay, w, 0, tau_known);
+  if (n > 1) rv(n - 1) += gd * linear_row(op, lay, w, n - 1, tau_known);
+  st.matrix.solve_in_place(rv);
+  // rank-one feedback correction (Sherman-Morrison): V = V0 + s u, s = c . V0 / (1 - c . u), so c . V = s
+  double s = 0.0;
   if (u.a[ch] != nullptr || u.b[ch] != nullptr) {
-    const double denom = 1.0 - d.fb_cu[ch];
+    const double denom = 1.0 - fb.cu[ch];
     if (denom == 0.0 || !std::isfinite(denom)) return false;
-    rv += op.stage_u * (d.fb_c[ch].head(n).dot(rv) / denom);
+    s = fb.c[ch].head(n).dot(rv) / denom;
   }
-  wout.segment(f, n) = x + gd * rv;
+  stage_update(rv.data(), st.u.data(), w.data() + f, n, s, gd);
+  if (tau_end != nullptr) *tau_end = tau_known + s;
   return true;
 }
 
-// rigid locked suffix follows the last free node; torque at the end of the step; guards
-PlantStatus finish_step(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
+// rigid locked suffix follows the last free node; torque at the end of the step (tau_stage: the last implicit
+// stage's, used when no suffix moved after it); guards
+PlantStatus finish_step(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u,
+                        const Channels* tau_stage = nullptr) {
   const PlantLayout& lay = m.layouts[d.layout];
   d.t += m.dt;
   PlantStatus st = PlantStatus::kOk;
+  const bool suffix = !lay.all_locked && lay.last_free + 1 < m.n_nodes;
   for (int ch = 0; ch < m.n_channels; ++ch) {
-    if (!lay.all_locked) {
+    if (suffix) {
       const int L = lay.last_free;
       for (int i = L + 1; i < m.n_nodes; ++i) {
         d.w[ch](i) = d.w[ch](L) + d.lock_ref[ch](i) - d.lock_ref[ch](L);
         d.v[ch](i) = d.v[ch](L);
       }
     }
-    double tau = offset_at(u, ch, d.t);
-    if (u.a[ch] != nullptr) tau += u.a[ch]->dot(d.w[ch]);
-    if (u.b[ch] != nullptr) tau += u.b[ch]->dot(d.v[ch]);
+    double tau = 0.0;
+    if (tau_stage != nullptr && !suffix) {
+      tau = (*tau_stage)[ch];
+    } else {
+      tau = offset_at(u, ch, d.t);
+      if (u.a[ch] != nullptr) tau += u.a[ch]->dot(d.w[ch]);
+      if (u.b[ch] != nullptr) tau += u.b[ch]->dot(d.v[ch]);
+    }
     d.tau[ch] = tau;
-    const double wmax = d.w[ch].cwiseAbs().maxCoeff(), vmax = d.v[ch].cwiseAbs().maxCoeff();
-    if (!std::isfinite(wmax) || !std::isfinite(vmax) || !std::isfinite(tau)) return PlantStatus::kNonFinite;
-    if (wmax > m.max_angle) st = PlantStatus::kDiverged;
+    // a NaN or inf anywhere makes a sum non-finite (a max may skip a NaN)
+    if (!std::isfinite(d.w[ch].sum() + d.v[ch].sum() + tau)) return PlantStatus::kNonFinite;
+    if (d.w[ch].cwiseAbs().maxCoeff() > m.max_angle) st = PlantStatus::kDiverged;
   }
   return st;
 }
@@ -172,6 +108,7 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
   const PlantLayout& lay = m.layouts[d.layout];
   const int nc = m.n_channels, n = lay.n_free(), f = lay.first_free;
   const double dt = m.dt, gd = kGamma * dt;
+  Channels tau{0.0, 0.0};
   // stage 1: explicit gravity at the start state y_n = (w, v)
   gravity_into(m, d.w[0], d.w[1], d.g1[0], d.g1[1]);
   // stage 2: Y2 = y_n + dt g f_I(Y2) + dt g f_E(Y1); Y2 into (wk, vk)
@@ -181,22 +118,75 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
     V2 = d.v[ch].segment(f, n) + (gd * inv) * d.g1[ch].segment(f, n);
     d.rv[ch].segment(f, n) = V2;  // Rv of stage 2, for I2 below
     d.wk[ch] = d.w[ch];
-    if (!implicit_stage(m, d, ch, d.t + gd, u, d.w[ch], V2, d.wk[ch])) return PlantStatus::kNonFinite;
+    if (!implicit_stage(m, d, ch, d.t + gd, u, m.ops[d.layout][ch].ars, d.fb_ars, d.wk[ch], V2))
+      return PlantStatus::kNonFinite;
     // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
-    d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) / gd;
+    d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) * (1.0 / gd);
   }
   gravity_into(m, d.wk[0], d.wk[1], d.g2[0], d.g2[1]);
   // stage 3: Y3 = y_n + dt((1-g) f_I(Y2) + g f_I(Y3) + delta f_E(Y1) + (1-delta) f_E(Y2)); y_{n+1} = Y3
   for (int ch = 0; ch < nc; ++ch) {
     const double inv = 1.0 / m.params[ch].I_rho;
-    d.rw[ch] = d.w[ch];
-    d.rw[ch].segment(f, n) += (dt * (1.0 - kGamma)) * d.vk[ch].segment(f, n);
+    d.w[ch].segment(f, n) += (dt * (1.0 - kGamma)) * d.vk[ch].segment(f, n);  // Rw of stage 3, in place
     auto V3 = d.v[ch].segment(f, n);
     V3 += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) + (kDelta * inv) * d.g1[ch].segment(f, n) +
                 ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
-    if (!implicit_stage(m, d, ch, d.t + dt, u, d.rw[ch], V3, d.w[ch])) return PlantStatus::kNonFinite;
+    if (!implicit_stage(m, d, ch, d.t + dt, u, m.ops[d.layout][ch].ars, d.fb_ars, d.w[ch], V3, &tau[ch]))
+      return PlantStatus::kNonFinite;
   }
-  return finish_step(m, d, u);
+  return finish_step(m, d, u, &tau);
+}
+
+// One pass over the free nodes of a channel: (w, v) <- (Rw, Rv) of SBDF2 in place, (w_prev, v_prev) <- (w, v).
+// gi = g / I_rho. The six arrays are distinct (restrict: the compiler vectorises the pass).
+void bdf2_history_pass(double* __restrict w, double* __restrict v, double* __restrict wp, double* __restrict vp,
+                       const double* __restrict h, const double* __restrict hp, int n, double gi) {
+  constexpr double kThird = 1.0 / 3.0;
+  for (int k = 0; k < n; ++k) {
+    const double wn = w[k], vn = v[k];
+    w[k] = (4.0 * wn - wp[k]) * kThird;
+    v[k] = (4.0 * vn - vp[k]) * kThird + gi * (2.0 * h[k] - hp[k]);
+    wp[k] = wn;
+    vp[k] = vn;
+  }
+}
+
+// the torque offset jumps between the previous step and this one (restart rule of SBDF2)
+bool torque_jumped(const DistributedModel& m, const DistributedData& d, const BoundaryTorque& u) {
+  if (u.schedule != nullptr) return u.schedule->jumps_in(d.t - m.dt - u.schedule_t0, d.t - u.schedule_t0);
+  return u.offset != d.offset_prev;
+}
+
+// SBDF2 (distributed_plant.hpp): with g = 2 dt / 3, per channel on the free nodes
+//   Rw = (4 w_n - w_{n-1}) / 3,  Rv = (4 v_n - v_{n-1}) / 3 + (g / I_rho) (2 h(w_n) - h(w_{n-1})),
+// then the implicit stage W = Rw + g V, V = Rv + g f_I(W, V) gives y_{n+1} = (W, V). Without history (or after
+// a torque jump) one ARS222 step instead, which records y_n and h(w_n) as the history.
+PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
+  const PlantLayout& lay = m.layouts[d.layout];
+  const int nc = m.n_channels, n = lay.n_free(), f = lay.first_free;
+  const bool jumped = torque_jumped(m, d, u);
+  d.offset_prev = u.offset;
+  if (!d.history || jumped) {
+    for (int ch = 0; ch < nc; ++ch) {
+      d.w_prev[ch].segment(f, n) = d.w[ch].segment(f, n);
+      d.v_prev[ch].segment(f, n) = d.v[ch].segment(f, n);
+    }
+    const PlantStatus st = step_ars222(m, d, u);  // h(w_n) is its first gravity evaluation, in g1
+    for (int ch = 0; ch < nc; ++ch) d.g1[ch].swap(d.h_prev[ch]);
+    d.history = true;
+    return st;
+  }
+  gravity_into(m, d.w[0], d.w[1], d.g1[0], d.g1[1]);
+  Channels tau{0.0, 0.0};
+  for (int ch = 0; ch < nc; ++ch) {
+    const ImplicitStage& st = m.ops[d.layout][ch].bdf;
+    bdf2_history_pass(d.w[ch].data() + f, d.v[ch].data() + f, d.w_prev[ch].data() + f, d.v_prev[ch].data() + f,
+                      d.g1[ch].data() + f, d.h_prev[ch].data() + f, n, st.g / m.params[ch].I_rho);
+    if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.w[ch], d.v[ch].segment(f, n), &tau[ch]))
+      return PlantStatus::kNonFinite;
+    d.g1[ch].swap(d.h_prev[ch]);
+  }
+  return finish_step(m, d, u, &tau);
 }
 
 // RK4 right-hand side at (wk, vk, t): stage k derivatives into kw[k], kv[k] (free nodes only).
@@ -245,9 +235,12 @@ PlantStatus step_rk4(const DistributedModel& m, DistributedData& d, const Bounda
 
 PlantStatus step_distributed(const DistributedModel& m, DistributedData& d, const BoundaryTorque& u) {
   if (m.layouts[d.layout].all_locked) return finish_step(m, d, u);
-  return m.scheme == IntegratorScheme::kArs222 ? step_ars222(m, d, u) : step_rk4(m, d, u);
+  switch (m.scheme) {
+    case IntegratorScheme::kArs222: return step_ars222(m, d, u);
+    case IntegratorScheme::kSbdf2: return step_sbdf2(m, d, u);
+    case IntegratorScheme::kRk4: return step_rk4(m, d, u);
+  }
+  return PlantStatus::kNonFinite;
 }
-
-void compute_gravity(const DistributedModel& m, DistributedData& d) { gravity_into(m, d.w[0], d.w[1], d.h[0], d.h[1]); }
 
 }  // namespace tentacle
