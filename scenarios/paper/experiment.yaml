@@ -5,10 +5,16 @@
 # segment read through a Wheatstone bridge and a 16-bit ADC.
 #   Step 1: from vertical, law (4.5) with kappa_theta_d = 1.4 rad/m on segment 1's sensor (Fig. 15).
 #   Step 2: segment 1 locked by pressure; segment 2 bent to kappa_theta_d = -2.25 rad/m on its sensor (Fig. 16).
+#   Between them, 0.25 s with both segments locked and Step 1's torque held: the pressure needs time to build.
 # The paper gives no rig numbers, gains or time scales. The controller is designed on the distributed
-# model of the same arm (plant.theta: EI of the rig, no C term), runs at 1 kHz on the film readings
-# (their rate is a filtered difference, sensors.film.rate_filter), with the theta gains of Problem B.
-# Segment 2 is left free during Step 1 (unstated in the paper).
+# model of the same arm (plant.theta: the rig's EI, physical gravity, no C term): tau_d is the torque under
+# which that model's static shape gives the film the target reading (tau_desired: equilibrium; with gravity
+# and a sensor at mid-arm, EI kappa_d is not the equilibrium). It runs at 1 kHz on the film readings (their
+# rate is a filtered difference, sensors.film.rate_filter). Gains K1 = 6 N m^2 (4 EI), K2 = 0.3 N m^2 s:
+# spec §8 suggests Problem B's theta gains (25, 8), which were chosen for EI = 0.1; on this rig (EI = 1.5,
+# a 3 A motor) they drive a current-saturated limit cycle (measured: film 1 still 1.25 rad/m off at 4 s).
+# Segment 2 is locked during Step 1 (the paper does not say): left free, it swings and the film-1 loop,
+# which sees it only through the segment below, does not settle within 4 s (measured error 0.5 rad/m).
 name: experiment
 description: "Section 6 experiment: film sensor 1 to 1.4 rad/m, then segment 1 locked and sensor 2 to -2.25 rad/m"
 seed: 1
@@ -35,21 +41,26 @@ sensors:
   film: {rate_filter: 0.01}
 controller:
   kind: theorem2
-  k1: [25.0, 25.0]
-  k2: [8.0, 8.0]
-  tau_desired: pde
+  k1: [6.0, 6.0]
+  k2: [0.3, 0.3]
+  tau_desired: equilibrium
   film_segment: 1
   timing: sampled
   rate_hz: 1000
 phases:
   - name: step1
     duration: 4.0
-    locked: []
+    locked: [2]
     controller: {film_segment: 1, kappa_tip: [1.4, 0.0]}
+  - name: lock             # segment 1 locks (pressure lag 0.05 s) under the last command, before Step 2 moves
+    duration: 0.25
+    locked: [1, 2]
+    controller: {kind: none}
+    torque: {kind: constant, value: [1.2029933116429585, 0.0]}   # Step 1's tau_d (summary.json, phases[0])
   - name: step2
     duration: 4.0
     locked: [1]
     controller: {film_segment: 2, kappa_tip: [-2.25, 0.0]}
 output:
   sample_every: 1.0e-3
-  snapshots: [0.0, 0.5, 1.0, 2.0, 4.0, 4.5, 5.0, 6.0, 8.0]
+  snapshots: [0.0, 0.5, 1.0, 2.0, 4.0, 4.25, 4.5, 5.0, 6.0, 8.25]

@@ -201,6 +201,7 @@ Theorem2Design design_theorem2(const DistributedModel& m, int layout, const Cont
       // (A3.1): h_d is h at s = l on the assumed shape omega = omega(s_a) + kappa'_d (s - s_a)^2 / 2
       const double kp = la > 0 ? c.kappa_tip[ch] / la : 0.0;
       DistributedData tmp;
+      tmp.layout = layout;
       tmp.w = w_now;
       tmp.h = {Eigen::VectorXd::Zero(m.n_nodes), Eigen::VectorXd::Zero(m.n_nodes)};
       const int a_node = lay.neumann_left ? 0 : std::max(0, lay.first_free - 1);

@@ -133,7 +133,35 @@ void physical(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen:
 
 }  // namespace
 
-void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
+namespace {
+
+// the rigid locked suffix's weight as a torque on the last free node (physical gravity), trapezoid rule
+void add_suffix_weight(const DistributedModel& m, const PlantLayout& lay, const Eigen::VectorXd& wt,
+                       const Eigen::VectorXd& wq, Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
+  const int L = lay.last_free, n = m.n_nodes;
+  const bool planar = m.n_channels == 1;
+  const double k = m.spec.rho_b * m.spec.g, ds = m.ds;
+  double dzt = 0.0, dzq = 0.0, qt = 0.0, qq = 0.0;  // dz/d shift at s, and their integrals
+  double ft_prev = std::cos(wt(L)) * (planar ? 1.0 : std::sin(wq(L)));
+  double fq_prev = planar ? 0.0 : std::sin(wt(L)) * std::cos(wq(L));
+  for (int i = L + 1; i < n; ++i) {
+    const double ft = std::cos(wt(i)) * (planar ? 1.0 : std::sin(wq(i)));
+    const double fq = planar ? 0.0 : std::sin(wt(i)) * std::cos(wq(i));
+    const double dzt_new = dzt + 0.5 * ds * (ft_prev + ft), dzq_new = dzq + 0.5 * ds * (fq_prev + fq);
+    qt += 0.5 * ds * (dzt + dzt_new);
+    qq += 0.5 * ds * (dzq + dzq_new);
+    dzt = dzt_new;
+    dzq = dzq_new;
+    ft_prev = ft;
+    fq_prev = fq;
+  }
+  ht(L) += 2.0 / ds * (-k * qt);
+  if (!planar) hq(L) += 2.0 / ds * (-k * qq);
+}
+
+}  // namespace
+
+void gravity_into(const DistributedModel& m, int layout, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
                   Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
   const auto& p = m.spec;
   if (p.gravity == GravityModel::kOff) {
@@ -150,10 +178,13 @@ void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Ei
     else if (planar) planar_paper<Walk>(wt, k, half, ht);
     else spatial_paper<Walk>(wt, wq, k, half, ht, hq);
   });
+  const PlantLayout& lay = m.layouts[static_cast<std::size_t>(layout)];
+  if (p.gravity == GravityModel::kPhysical && !lay.all_locked && lay.last_free < m.n_nodes - 1)
+    add_suffix_weight(m, lay, wt, wq, ht, hq);
 }
 
 void compute_gravity(const DistributedModel& m, DistributedData& d) {
-  gravity_into(m, d.w[0], d.w[1], d.h[0], d.h[1]);
+  gravity_into(m, d.layout, d.w[0], d.w[1], d.h[0], d.h[1]);
   if (m.n_channels == 1) d.h[1].setZero();
 }
 

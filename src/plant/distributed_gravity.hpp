@@ -7,8 +7,11 @@
 namespace tentacle {
 
 // h at every node for the arrays given, without touching a DistributedData. Planar models write ht only
-// (h_q = 0: callers keep hq zero). No allocation.
-void gravity_into(const DistributedModel& m, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq, Eigen::VectorXd& ht,
-                  Eigen::VectorXd& hq);
+// (h_q = 0: callers keep hq zero). With the physical model and a locked distal suffix in `layout`, the weight of
+// the rigid suffix acts on the last free node as the generalised force Q_ch = -dV/d(shift of channel ch over
+// the suffix) = -rho_b g int_{s_L}^{l} (dz(s)/d shift) ds (planar: -rho_b g int (x(s) - x(s_L)) ds), added
+// to h there as 2 Q / ds, i.e. as a torque at the free end (where the couple tau passes). No allocation.
+void gravity_into(const DistributedModel& m, int layout, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
+                  Eigen::VectorXd& ht, Eigen::VectorXd& hq);
 
 }  // namespace tentacle

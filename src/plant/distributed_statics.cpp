@@ -22,7 +22,8 @@ StaticResult solve_static(const DistributedModel& m, int layout, const Channels&
       return res;
     }
   }
-  DistributedData tmp;  // gravity evaluation needs data arrays
+  DistributedData tmp;  // gravity evaluation needs data arrays (and the layout: a locked suffix's weight)
+  tmp.layout = layout;
   tmp.w = w;
   tmp.h = {Eigen::VectorXd::Zero(m.n_nodes), Eigen::VectorXd::Zero(m.n_nodes)};
   std::array<Eigen::VectorXd, 2> ref = w;

@@ -195,6 +195,7 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
     Channels dh{0, 0};
     if (P.spec.gravity != GravityModel::kOff && (t1 || t2) && !chain_) {
       const double delta = 1e-6;
+      scratch_.layout = d.plant.layout;
       scratch_.w = d.plant.w;
       compute_gravity(P, scratch_);
       Channels h0{0, 0};
