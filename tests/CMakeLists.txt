@@ -34,3 +34,11 @@ add_test(NAME python_plot_tests
   COMMAND ${TENTACLE_TEST_PYTHON} -m unittest discover -s tests/python
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(python_plot_tests PROPERTIES TIMEOUT 600)
+
+# The install rules and package config: a downstream project finds, links and runs the installed library.
+# (Not under the sanitizer build: the consumer is built without the sanitizer flags.)
+if(NOT TENTACLE_SANITIZE)
+  add_test(NAME package_find_package_consumer
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_find_package_consumer PROPERTIES TIMEOUT 300)
+endif()
