@@ -1,6 +1,6 @@
 // The same N-link planar hinge chain in MuJoCo 2.2.2 and in our chain plant, 5 simulated seconds
 // at matched accuracy. Built only when MuJoCo is found (bench/CMakeLists.txt).
-//   build/bench/mujoco_chain_benchmark [--links=24,200]
+//   build/bench/mujoco_chain_benchmark [--links=24,200] [--damping=0.01]
 //
 // Chain: N vertebrae of the rig (ChainSpec defaults, gap = 0.36 spacing), hinges about -Y with
 // springs k = EI / d and dampers, gravity -Z, a constant tip couple of 1 N m about -Y from t = 0,
@@ -34,6 +34,7 @@ using namespace tentacle;
 namespace {
 
 constexpr double kDuration = 5.0, kSample = 0.01, kTorque = 1.0;
+double g_damping = -1.0;  // --damping=c overrides the rig's joint damping (N m s / rad)
 using Trajectory = std::vector<Eigen::Vector3d>;
 
 ChainModel our_model(int links, double dt) {
@@ -42,6 +43,7 @@ ChainModel our_model(int links, double dt) {
   s.gap = 0.36 / links;
   s.actuator = ChainActuator::kTipCouple;
   s.integrator.max_substep = dt;
+  if (g_damping >= 0.0) s.joint_damping = g_damping;
   ChainGeometry g;
   g.segments = {1.0};
   return compile_chain(s, g);
@@ -150,6 +152,8 @@ double wall(const std::function<void()>& f) {
 }
 
 std::vector<int> parse_links(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]).rfind("--damping=", 0) == 0) g_damping = std::stod(std::string(argv[i]).substr(10));
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a.rfind("--links=", 0) == 0) {
