@@ -13,8 +13,9 @@
 /// segments of 12 (spec §8). The paper gives no rig numbers (spec §8 "Experiment"); the reasons for
 /// each value are in docs/chain_plant.md. They are chosen so that (i) the arm stands up under its own
 /// weight (rho g l^3 / EI = 5.2 < 7.84, the self-weight buckling limit), (ii) the tendons reach the
-/// experiment's curvatures 1.4 and -2.25 rad/m well inside the motor's current limit, and (iii) a
-/// locked segment holds the moment change of the experiment's Step 2 (EI * 3.65 rad/m = 5.5 N m).
+/// experiment's curvatures 1.4 and -2.25 rad/m (EI kappa + gravity <= ~6.5 N m) inside the motor's
+/// current limit (7.5 N m at the tip), and (iii) a locked segment holds the quasi-static moment
+/// change of the experiment's Step 2 (EI * 3.65 rad/m = 5.5 N m < 5.66 N m).
 
 namespace tentacle {
 
