@@ -9,6 +9,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml
 )
+# optional: the MuJoCo comparison benchmark (bench/mujoco_chain_benchmark.cpp)
+if [ "${TENTACLE_WITH_MUJOCO:-0}" = "1" ]; then packages+=(libmujoco-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -121,7 +121,7 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
       put(film.curvature);
       put(static_cast<double>(film.counts));
     }
-    for (int k = 0; k < m.chain.n_segments; ++k) put(d.chain.pressure[static_cast<std::size_t>(k)]);
+    for (int seg = 0; seg < m.chain.n_segments; ++seg) put(d.chain.pressure[static_cast<std::size_t>(seg)]);
     put(d.chain.stats.stick_dofs);
   }
   // angle network
