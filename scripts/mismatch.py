@@ -6,13 +6,11 @@ temporary directory) and prints a Markdown table of the final error, the settlin
     python3 scripts/mismatch.py [--tentacle build/tentacle]
 
 Error: the weighted-state error |Delta omega~| (Theorem 1) or the tip curvature error |Delta kappa| (Theorem 2)
-at the end of each phase; settling time: the last time in the phase at which the error is farther than 2 % of its
-total change from its final value (settling towards where it ends, which is not zero on the chain); peak torque: max |tau_theta| over the run (the torque applied at the arm's end).
+at the end of each phase (after a failure: the last recorded value); settling time: the last time in the phase at which the error is farther than 2 % of its
+total change from its final value (settling towards where it ends, which is not zero on the chain); peak torque: max |tau_theta| over the phase's recorded rows (the torque applied at the arm's end).
 """
 import argparse
-import csv
 import json
-import math
 import os
 import subprocess
 import sys
@@ -29,24 +27,17 @@ def run(tentacle, scenario, out):
         return r.returncode, json.load(f)
 
 
-def phase_metrics(out, summary):
-    with open(os.path.join(out, "timeseries.csv")) as f:
-        rows = list(csv.DictReader(f))
+def phase_metrics(summary):
+    """(phase, final |error|, settling time, phase duration, peak |tau|) per controlled phase,
+    from summary.json's "performance" block (run_writer.hpp defines them)."""
     res = []
-    for k, ph in enumerate(summary["scenario"]["phases"]):
-        col = "wsv_err_theta" if ph["controller"] == "theorem1" else "kappa_err_theta"
-        seg = [r for r in rows if r["phase"] != "" and int(float(r["phase"])) == k and r.get(col, "") != ""]
-        if not seg:
+    for perf, ph in zip(summary["performance"], summary["scenario"]["phases"]):
+        if "final_error" not in perf:
             res.append(None)
             continue
-        e0, ef = float(seg[0][col]), float(seg[-1][col])
-        last = float(seg[0]["t"])
-        for r in seg:
-            if abs(float(r[col]) - ef) > 0.02 * abs(e0 - ef):
-                last = float(r["t"])
-        res.append((ph["name"], abs(float(seg[-1][col])), last - ph["t_start"], float(seg[-1]["t"]) - ph["t_start"]))
-    peak = max(abs(float(r["tau_theta"])) for r in rows)
-    return res, peak
+        res.append((perf["phase"], abs(perf["final_error"]), perf["settling_time_2pct"], ph["t_end"] - ph["t_start"],
+                    perf["peak_abs_tau_theta"]))
+    return res
 
 
 def main():
@@ -60,14 +51,17 @@ def main():
             for plant, folder in (("distributed", "paper"), ("chain", "chain")):
                 out = os.path.join(tmp, f"{name}_{plant}")
                 rc, s = run(a.tentacle, os.path.join(ROOT, "scenarios", folder, name + ".yaml"), out)
-                metrics, peak = phase_metrics(out, s)
+                metrics = phase_metrics(s)
                 status = s["status"] if s["status"] == "ok" else f'{s["status"]} at t = {s.get("failed_at", s["t_end"]):g} s'
                 for m in metrics:
                     if m is None:
                         continue
-                    ph, err, settle, dur = m
+                    ph, err, settle, dur, peak = m
                     unit = "rad/m" if name == "problem_b_coil" else "rad"
-                    st = f"{settle:.2f}" if settle < dur - 1e-9 else f"> {dur:g} (not settled)"
+                    if s["status"] != "ok":
+                        st = "—"
+                    else:
+                        st = f"{settle:.2f}" if settle < dur - 1e-9 else f"> {dur:g} (not settled)"
                     print(f"| {title} | {ph} | {plant} | {status} | {err:.3g} {unit} | {st} | {peak:.3g} |")
     return 0
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -122,11 +123,27 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   std::vector<double> row, last_row;
   std::vector<char> present, last_present;
   Eigen::Matrix<double, Eigen::Dynamic, 8> shape;
+  // per-phase performance (summary.json "performance"): the controller's error (theta channel) and |tau_theta|
+  const auto column = [&](const std::string& name) {
+    const auto& n = monitor.names();
+    const auto it = std::find(n.begin(), n.end(), name);
+    return it == n.end() ? -1 : static_cast<int>(it - n.begin());
+  };
+  const int c_wsv = column("wsv_err_theta"), c_kap = column("kappa_err_theta"), c_tau = column("tau_theta");
+  struct PhasePerf {
+    std::vector<std::pair<double, double>> err;  // (t, error)
+    double peak_tau = 0.0;
+  };
+  std::vector<PhasePerf> perf(model.phases.size());
   auto record = [&](long long k) {
     if (k % every == 0 || k == model.total_steps) {
       monitor.evaluate(model, data, row, present);
       last_row = row;
       last_present = present;
+      PhasePerf& pp = perf[static_cast<std::size_t>(std::max(data.phase, 0))];
+      pp.peak_tau = std::max(pp.peak_tau, std::abs(row[static_cast<std::size_t>(c_tau)]));
+      for (int c : {c_wsv, c_kap})
+        if (c >= 0 && present[static_cast<std::size_t>(c)]) pp.err.emplace_back(data.t, row[static_cast<std::size_t>(c)]);
       buf.clear();
       for (std::size_t i = 0; i < row.size(); ++i) {
         if (i) buf.push_back(',');
@@ -192,6 +209,25 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   json phases = json::array();
   for (std::size_t p = 0; p < model.phases.size(); ++p)
     phases.push_back(phase_json(model, model.phases[p], p < data.designs.size() ? &data.designs[p] : nullptr));
+  // performance: final error, settling time (last time the error is farther than 2 % of its total change from its
+  // final value), peak |tau_theta| over the recorded rows of each phase
+  json performance = json::array();
+  for (std::size_t p = 0; p < perf.size(); ++p) {
+    const auto& e = perf[p].err;
+    json j = {{"phase", model.phases[p].spec.name}, {"peak_abs_tau_theta", perf[p].peak_tau}};
+    if (!e.empty()) {
+      const double e0 = e.front().second, ef = e.back().second;
+      double last = e.front().first;
+      for (const auto& [t, v] : e)
+        if (std::abs(v - ef) > 0.02 * std::abs(e0 - ef)) last = t;
+      j["error"] = c_wsv >= 0 && model.phases[p].spec.controller.kind == ControllerKind::kTheorem1 ? "wsv_err_theta"
+                                                                                                   : "kappa_err_theta";
+      j["initial_error"] = e0;
+      j["final_error"] = ef;
+      j["settling_time_2pct"] = last - model.phases[p].t_start;
+    }
+    performance.push_back(j);
+  }
   json sensors = json::array();
   for (double x : spec.sensors.angle_network.positions) sensors.push_back(x);
   json summary = {
@@ -217,6 +253,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
         {"dt", dt},
         {"plant", model.is_chain ? "chain" : "distributed"},
         {"scheme", model.is_chain ? std::string("chain theta-method") : std::string(enum_name(spec.integrator.scheme))}}}};
+  summary["performance"] = performance;
   if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
   std::ofstream js(dir / "summary.json", std::ios::binary);
   if (!js) throw std::runtime_error("cannot write " + (dir / "summary.json").string());

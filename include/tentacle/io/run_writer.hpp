@@ -7,7 +7,8 @@
 ///                        a cell that does not apply in a phase is empty;
 ///   DIR/shapes.csv       t, s, theta, q, x, y, z, kappa_theta, kappa_q: a row per node per snapshot;
 ///   DIR/summary.json     status, message, t_end, steps, wall_seconds, final tip position and curvatures,
-///                        per-phase controller design (tau_d, desired weighted state, ...), diagnostics.
+///                        per-phase controller design (tau_d, desired weighted state, ...), diagnostics, and
+///                        `performance`: per phase the final error, the 2 % settling time and the peak |tau|.
 ///
 /// Rows are written as the run goes, so a run that fails numerically leaves valid files holding everything
 /// up to the last good state; the summary then says why and when. Numbers are written in shortest
