@@ -1,0 +1,39 @@
+// summary.json's per-phase "performance" block agrees with timeseries.csv.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_util.hpp"
+
+namespace tentacle {
+namespace {
+
+using namespace test;
+
+TEST(CliSummary, PerformanceBlockMatchesTheTimeseries) {
+  TempDir tmp;
+  const CliResult r = run_cli(tmp.path(), concat({"run", "--quiet"}, short_run("2", "[0]")));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto s = nlohmann::json::parse(read_text(tmp / "tentacle-out/summary.json"));
+  const Csv ts = read_csv(tmp / "tentacle-out/timeseries.csv");
+  const int ce = ts.column("wsv_err_theta"), ct = ts.column("tau_theta"), cT = ts.column("t");
+  ASSERT_GE(ce, 0);
+  const auto& p = s["performance"][0];
+  EXPECT_EQ(p["error"].get<std::string>(), "wsv_err_theta");
+  EXPECT_EQ(p["final_error"].get<double>(), number(ts.rows.back()[ce]));
+  EXPECT_EQ(p["initial_error"].get<double>(), number(ts.rows.front()[ce]));
+  double peak = 0.0, last = 0.0;
+  const double e0 = number(ts.rows.front()[ce]), ef = number(ts.rows.back()[ce]);
+  for (const auto& row : ts.rows) {
+    peak = std::max(peak, std::abs(number(row[ct])));
+    if (std::abs(number(row[ce]) - ef) > 0.02 * std::abs(e0 - ef)) last = number(row[cT]);
+  }
+  EXPECT_EQ(p["peak_abs_tau_theta"].get<double>(), peak);
+  EXPECT_DOUBLE_EQ(p["settling_time_2pct"].get<double>(), last);
+  // the Sequence 1 error decays as e0 exp(-2.51 t) (spec §8): it is within 2 % of the change e0 - ef of its
+  // final value ef once exp(-2.51 t) = 0.02 + 0.98 ef / e0
+  EXPECT_NEAR(last, -std::log(0.02 + 0.98 * ef / e0) / 2.51, 0.02);
+}
+
+}  // namespace
+}  // namespace tentacle
