@@ -58,7 +58,7 @@ add_executable(tentacle ${TENTACLE_CLI_SOURCES})
 target_link_libraries(tentacle PRIVATE tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}"
   TENTACLE_PLOT_SCRIPT_BUILD="${CMAKE_CURRENT_SOURCE_DIR}/python/tentacle_plot.py"
-  TENTACLE_PLOT_SCRIPT_INSTALL="${CMAKE_INSTALL_FULL_DATADIR}/tentacle/tentacle_plot.py")
+  TENTACLE_PLOT_SCRIPT_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/tentacle_plot.py")
 tentacle_set_warnings(tentacle)
 
 # ---- tests and benchmarks --------------------------------------------------------------------
@@ -77,6 +77,8 @@ install(TARGETS tentacle_core tentacle_io EXPORT tentacleTargets
 install(TARGETS tentacle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES python/tentacle_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle)
+install(DIRECTORY python/tentacle_plotting DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle
+        PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle/scenarios)
 install(EXPORT tentacleTargets NAMESPACE tentacle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
 configure_package_config_file(cmake/tentacleConfig.cmake.in

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "tentacle/io/scenario_yaml.hpp"
 #include "tentacle/scenario/validate.hpp"
@@ -32,19 +33,32 @@ std::string shell_quote(const std::string& s) {
 
 int run_plot_script(const std::string& run_dir) {
   namespace fs = std::filesystem;
-  // TENTACLE_PLOT_SCRIPT overrides; else the source tree's copy (build tree runs), else the installed one
+  // TENTACLE_PLOT_SCRIPT overrides; else the installed copy beside this executable (PREFIX/bin/tentacle ->
+  // PREFIX/share/tentacle/tentacle_plot.py), else the source tree's (a build-tree binary)
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("TENTACLE_PLOT_SCRIPT")) candidates.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back((exe.parent_path().parent_path() / TENTACLE_PLOT_SCRIPT_RELATIVE).string());
+  candidates.emplace_back(TENTACLE_PLOT_SCRIPT_BUILD);
   std::string script;
-  if (const char* env = std::getenv("TENTACLE_PLOT_SCRIPT")) script = env;
-  else if (fs::exists(TENTACLE_PLOT_SCRIPT_BUILD)) script = TENTACLE_PLOT_SCRIPT_BUILD;
-  else script = TENTACLE_PLOT_SCRIPT_INSTALL;
-  if (!fs::exists(script)) {
-    std::cerr << "plot: the plotting script was not found (" << script << ")\n";
-    return kExitInvalid;
+  for (const auto& c : candidates)
+    if (fs::exists(c)) {
+      script = c;
+      break;
+    }
+  if (script.empty()) {
+    std::cerr << "plot: the plotting script was not found (looked for " << candidates.back() << ")\n";
+    return kExitFailed;
   }
-  const std::string cmd = "python3 " + shell_quote(script) + " " + shell_quote(run_dir);
+  // Debian's interpreter has python3-matplotlib (scripts/install-deps.sh); another python3 on PATH may not
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " " + shell_quote(script) + " " + shell_quote(run_dir);
   const int rc = std::system(cmd.c_str());
-  if (rc == -1) return kExitFailed;
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : kExitFailed;
+  if (rc == -1 || !WIFEXITED(rc)) return kExitFailed;
+  // the script's 2 (not a run directory) is a usage error; anything else non-zero is a failure
+  const int code = WEXITSTATUS(rc);
+  return code == 0 ? kExitOk : (code == 2 ? kExitInvalid : kExitFailed);
 }
 
 }  // namespace tentacle::cli

@@ -104,6 +104,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << e.what();
     return cli::kExitInvalid;
+  } catch (const OutputError& e) {
+    std::cerr << "tentacle: " << e.what() << "\n";
+    return cli::kExitInvalid;
   } catch (const std::exception& e) {
     std::cerr << "tentacle: error: " << e.what() << "\n";
     return cli::kExitFailed;

@@ -112,7 +112,7 @@ FailureExplanation explain_failure(CertificateVariant v, const CertificateChanne
   }
   e.text += " Closest to feasibility at alpha = " + num(e.alpha) + ", where " + w.id + " " + w.formula + " misses by " +
             num(-e.margin) + " (relative " + num(e.relative_margin) + ").";
-  if (!e.fix.empty()) e.text += " Fix: " + e.fix + ".";
+  if (!e.fix.empty()) e.text += " For that inequality alone (necessary, not sufficient): " + e.fix + ".";
   return e;
 }
 

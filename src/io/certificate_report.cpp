@@ -110,7 +110,9 @@ void check_text(std::string& o, const ChannelCheck& c) {
       o += fmt::format("    binding {} at alpha = {}: margin {} (relative {})\n", f.binding_id, g4(f.alpha), g4(f.margin),
                        g4(f.relative_margin));
       if (!f.never_hold.empty()) o += fmt::format("    never satisfied on the grid: {}\n", fmt::join(f.never_hold, " "));
-      if (!f.fix.empty()) o += fmt::format("    fix: {}\n", f.fix);
+      if (!f.fix.empty())
+        o += fmt::format("    fix for the binding inequality alone (necessary, not sufficient: re-check the others): {}\n",
+                         f.fix);
     }
   }
   if (c.suggestion) synthesis_text(o, "smallest certified gains at this M", *c.suggestion, th);

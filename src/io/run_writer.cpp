@@ -26,7 +26,7 @@ using json = nlohmann::json;
 class CsvFile {
  public:
   explicit CsvFile(const std::filesystem::path& p) : f_(std::fopen(p.string().c_str(), "wb")) {
-    if (f_ == nullptr) throw std::runtime_error("cannot write " + p.string());
+    if (f_ == nullptr) throw OutputError("cannot write " + p.string());
     std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
   }
   ~CsvFile() {
@@ -88,10 +88,10 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   const fs::path dir(opts.out_dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create output directory " + dir.string() + ": " + ec.message());
+  if (ec) throw OutputError("cannot create output directory " + dir.string() + ": " + ec.message());
   {
     std::ofstream y(dir / "resolved.yaml", std::ios::binary);
-    if (!y) throw std::runtime_error("cannot write " + (dir / "resolved.yaml").string());
+    if (!y) throw OutputError("cannot write " + (dir / "resolved.yaml").string());
     y << to_yaml(spec);
   }
   Data data = make_data(model);
@@ -256,7 +256,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   summary["performance"] = performance;
   if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
   std::ofstream js(dir / "summary.json", std::ios::binary);
-  if (!js) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
+  if (!js) throw OutputError("cannot write " + (dir / "summary.json").string());
   js << summary.dump(2) << "\n";
   return out;
 }

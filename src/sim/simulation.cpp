@@ -262,6 +262,7 @@ RunStatus step_chain(const Model& m, Data& d, const Channels& tau) {
   const ChainStatus cs = chain_step(m.chain, d.chain, m.spec.integrator.dt, d.chain_input);
   internal::refresh_chain_samples(m, d);
   const double t = static_cast<double>(d.step + 1) * m.spec.integrator.dt;
+  d.t = t;  // a failure is reported at the end of the step that failed, as on the distributed plant
   if (cs == ChainStatus::kNotConverged)
     return fail(d, RunStatus::kSolverFailed,
                 "the chain's implicit step did not converge even at the smallest substep at t = " + format_number(t) + " s"),

@@ -41,7 +41,7 @@ TEST(CertificateReport, TextNamesTheVerdictTheBindingInequalityAndTheFix) {
                            "alpha in (0.03465, 0.5228)",  // w = 0.12012 m: Lambda = 684.02, sqrt(4 I_rho S) = 0.52275
                            "corrected ((C1)-(C3))   FAILS",
                            "binding (C2) at alpha = 0.0001: margin -1.94",
-                           "fix: needs k2 > M - b + alpha I_rho = 9.94",
+                           "(necessary, not sufficient: re-check the others): needs k2 > M - b + alpha I_rho = 9.94",
                            "-10.97, -8049 1/s   (stable)",
                            "synthesis (gamma >= 0.1 1/s, minimum k1 + k2):",
                            "with P > 0 instead of (A2.2):   holds",

@@ -161,8 +161,6 @@ namespace {
 TEST(PaperLiteralScenarios, StopAsNumericalFailuresAndSaySo) {
   // the printed switches (neumann base, c = 850 with +C omega): the rigid mode grows at
   // lambda = (-b + sqrt(b^2 + 4 I_rho c)) / (2 I_rho) = 892 1/s (spec §3.1), so no controller saves the run
-  const double lambda = (-0.06 + std::sqrt(0.06 * 0.06 + 4e-3 * 850)) / 2e-3;
-  EXPECT_NEAR(lambda, 892, 1);
   for (const char* f : {"seq1", "seq2", "problem_b_coil"}) {
     const Model m = compile(testing::load_repo_scenario(std::string("scenarios/paper/literal/") + f + ".yaml"));
     Data d = make_data(m);

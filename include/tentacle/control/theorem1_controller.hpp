@@ -12,7 +12,7 @@
 namespace tentacle {
 
 struct Theorem1Gains {
-  Channels k1{0.0, 0.0}, k2{0.0, 0.0};  ///< per channel
+  Channels k1{0.0, 0.0}, k2{0.0, 0.0};  ///< per channel: k1 in N/rad, k2 in N s/rad
   Channels tau_d{0.0, 0.0};             ///< desired torque, N m
   Channels wsv_d{0.0, 0.0};             ///< desired weighted state omega~^d, rad
   double G = 0.0;                       ///< chi_bar / chi(l), m

@@ -16,6 +16,7 @@
 /// `wall_seconds`.
 
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 
 #include "tentacle/scenario/scenario_spec.hpp"
@@ -37,8 +38,14 @@ struct RunOutcome {
   int exit_code = 0;      ///< 0 finished, 1 numerical failure
 };
 
+/// DIR (or a file in it) cannot be created or written: a usage problem (exit code 2), not a numerical one.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Compiles, runs and writes DIR. Throws InputError for invalid input (exit code 2 is the caller's) and
-/// std::runtime_error when DIR cannot be written.
+/// OutputError when DIR cannot be written.
 RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log);
 
 }  // namespace tentacle

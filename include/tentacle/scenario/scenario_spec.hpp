@@ -176,8 +176,8 @@ enum class NetworkDomain { kActive, kWhole };
 
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kNone;
-  Channels k1{20.0, 20.0};      ///< Theorem 1: k1 (1/rad... N m / rad); Theorem 2: K1 (N m^2 / rad), >= 0
-  Channels k2{8.0, 8.0};        ///< Theorem 1: k2 (N m s / rad); Theorem 2: K2 (N m^2 s / rad), >= 0
+  Channels k1{20.0, 20.0};      ///< Theorem 1: k1, N/rad (tau = G k1 Delta omega~, G in m); Theorem 2: K1, N m^2/rad; >= 0
+  Channels k2{8.0, 8.0};        ///< Theorem 1: k2, N s/rad; Theorem 2: K2, N m^2 s/rad; >= 0
   TargetShapeSpec target;       ///< Theorem 1 literal target
   DesiredMode desired = DesiredMode::kWsvEquilibrium;
   NetworkDomain network = NetworkDomain::kActive;

@@ -10,9 +10,10 @@
 ///  angle network: wsv_<ch> [rad] and wsv_rate_<ch> [rad/s] (the true weighted state (3.8) of the state),
 ///  y<i>_<ch> [rad m], yrate<i>_<ch> [rad m/s] (the delivered readings), what<i>_<ch> [rad] (y_i / int chi^i),
 ///  kappa_hat_<ch> [rad/m] (chord curvature of the estimates, spec §4.1);
-///  Theorem 1: wsv_err_<ch> [rad] (omega~^d - omega~), wsv_err_rate_<ch> [rad/s], V [J/m-like] (A2.1) with P (A2.4);
+///  Theorem 1: wsv_err_<ch> [rad] (omega~^d - omega~), wsv_err_rate_<ch> [rad/s], V (A2.1) with P (A2.4) [N rad^2, per unit length of arm], at the alpha of
+///  PhaseModel::lyapunov_alpha (the corrected certificate's alpha* where it holds, else the printed one's);
 ///  tip sensor: kappa_m_<ch> [rad/m], kappa_m_rate_<ch> (delivered); Theorem 2: kappa_err_<ch> (kappa_d(l) -
-///  kappa_m), kappa_err_rate_<ch>; either theorem: eta_<ch> (3.39) and J_<ch> (A1.2), V.
+///  kappa_m), kappa_err_rate_<ch>; either theorem: eta_<ch> (3.39) [rad^2/m^2] and J_<ch> (A1.2) [1/m], V.
 /// Chain runs add: tau_cmd_<ch> (the commanded torque; tau_<ch> is what the actuator delivers), current_<ch> [A],
 ///  film<k>_kappa, film<k>_kappa_rate (the delivered thick-film reading of segment k+1 and its rate), film<k>_true
 ///  (the film span's true curvature), film<k>_counts (ADC), pressure<k> [Pa], stick_dofs (joints held by friction).
