@@ -130,6 +130,9 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
     return it == n.end() ? -1 : static_cast<int>(it - n.begin());
   };
   const int c_wsv = column("wsv_err_theta"), c_kap = column("kappa_err_theta"), c_tau = column("tau_theta");
+  const int c_sing = column("singular");
+  long long singular_rows = 0;
+  double singular_first = -1.0;
   struct PhasePerf {
     std::vector<std::pair<double, double>> err;  // (t, error)
     double peak_tau = 0.0;
@@ -140,6 +143,9 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
       monitor.evaluate(model, data, row, present);
       last_row = row;
       last_present = present;
+      if (c_sing >= 0 && row[static_cast<std::size_t>(c_sing)] != 0.0) {
+        if (singular_rows++ == 0) singular_first = data.t;
+      }
       PhasePerf& pp = perf[static_cast<std::size_t>(std::max(data.phase, 0))];
       pp.peak_tau = std::max(pp.peak_tau, std::abs(row[static_cast<std::size_t>(c_tau)]));
       for (int c : {c_wsv, c_kap})
@@ -254,6 +260,12 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
         {"plant", model.is_chain ? "chain" : "distributed"},
         {"scheme", model.is_chain ? std::string("chain theta-method") : std::string(enum_name(spec.integrator.scheme))}}}};
   summary["performance"] = performance;
+  json warnings = json::array();
+  if (singular_rows > 0)
+    warnings.push_back("singular position: the arm reached the chart singularity sin q = 0 (theta undefined) in " +
+                       std::to_string(singular_rows) + " recorded rows, first at t = " + format_number(singular_first) +
+                       " s");
+  summary["warnings"] = warnings;
   if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
   std::ofstream js(dir / "summary.json", std::ios::binary);
   if (!js) throw OutputError("cannot write " + (dir / "summary.json").string());

@@ -65,6 +65,7 @@ Monitor::Monitor(const Model& m) {
     per_ch("J");
     names_.push_back("V");
   }
+  if (n_channels_ > 1) names_.push_back("singular");  // 3-D: 1 where some sample has sin q = 0 (spec §2)
   r_.resize(m.plant.n_nodes, 3);
   d1_.resize(m.plant.n_nodes);
   scratch_.w = {Eigen::VectorXd::Zero(m.plant.n_nodes), Eigen::VectorXd::Zero(m.plant.n_nodes)};
@@ -236,6 +237,12 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
     } else {
       skip();
     }
+  }
+  if (n_channels_ > 1) {  // the chart singularity of the angle parametrisation, theta undefined there
+    bool singular = m.is_chain && d.chain.stats.singular;
+    const Eigen::VectorXd& q = sample_angles(m, d, 1);
+    for (Eigen::Index i = 0; i < q.size() && !singular; ++i) singular = kinematics::chart_singular(q(i));
+    put(singular ? 1.0 : 0.0);
   }
 }
 

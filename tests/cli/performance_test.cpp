@@ -37,3 +37,28 @@ TEST(CliSummary, PerformanceBlockMatchesTheTimeseries) {
 
 }  // namespace
 }  // namespace tentacle
+
+namespace tentacle {
+namespace {
+
+using namespace test;
+
+TEST(CliSummary, ChartSingularityIsReportedNotPassedThrough) {
+  // q(l) = pi/2 - pi/2 = 0 at the tip: the tangent lies along +Y and theta is undefined there (spec §2)
+  TempDir tmp;
+  const CliResult r = run_cli(tmp.path(), {"run", std::string(TENTACLE_SOURCE_DIR) + "/scenarios/paper/problem_b_coil.yaml",
+                                           "--quiet", "--set", "plant.initial={kind: constant_curvature, kappa: [0, -1.5707963267948966]}",
+                                           "--set", "phases[0].duration=0.01", "--set", "output.snapshots=[]"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto s = nlohmann::json::parse(read_text(tmp / "tentacle-out/summary.json"));
+  ASSERT_EQ(s["warnings"].size(), 1u);
+  EXPECT_EQ(s["warnings"][0].get<std::string>().rfind("singular position: the arm reached the chart singularity", 0), 0u);
+  const Csv ts = read_csv(tmp / "tentacle-out/timeseries.csv");
+  EXPECT_EQ(ts.rows.front()[ts.column("singular")], "1");
+  // and a regular run has no warning
+  const CliResult ok = run_cli(tmp.path(), concat({"run", "--quiet", "--out", "b"}, short_run("0.1", "[0]")));
+  EXPECT_TRUE(nlohmann::json::parse(read_text(tmp / "b/summary.json"))["warnings"].empty());
+}
+
+}  // namespace
+}  // namespace tentacle

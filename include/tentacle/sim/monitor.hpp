@@ -17,6 +17,8 @@
 /// Chain runs add: tau_cmd_<ch> (the commanded torque; tau_<ch> is what the actuator delivers), current_<ch> [A],
 ///  film<k>_kappa, film<k>_kappa_rate (the delivered thick-film reading of segment k+1 and its rate), film<k>_true
 ///  (the film span's true curvature), film<k>_counts (ADC), pressure<k> [Pa], stick_dofs (joints held by friction).
+/// 3-D runs add: singular (1 when some sample sits at the chart singularity sin q = 0, where theta is undefined and
+///  the controllers' angle readings lose meaning: the "singular position" of Theorems 1 and 2; summary.json warns).
 /// A column that does not apply in a phase (a Theorem 2 error during a Theorem 1 phase) is absent
 /// (`present` false): written as an empty cell.
 
