@@ -151,10 +151,16 @@ void compose_feedback(const Model& m, Data& d, const PhaseModel& ph) {
   set_feedback(m.plant, d.plant, a, b);
 }
 
-void fail(Data& d, RunStatus s, std::string msg) {
+RunStatus fail(Data& d, RunStatus s, std::string msg) {
   d.status = s;
   d.message = std::move(msg);
   d.t_fail = d.t;
+  return s;
+}
+
+std::string diverged_message(const Model& m, double t) {
+  return "an angle exceeded integrator.max_angle = " + format_number(m.plant.max_angle) + " rad at t = " +
+         format_number(t) + " s";
 }
 
 // The state as the design model's nodes see it: the distributed plant's own angles, or the chain's
@@ -265,16 +271,13 @@ RunStatus step_chain(const Model& m, Data& d, const Channels& tau) {
   d.t = t;  // a failure is reported at the end of the step that failed, as on the distributed plant
   if (cs == ChainStatus::kNotConverged)
     return fail(d, RunStatus::kSolverFailed,
-                "the chain's implicit step did not converge even at the smallest substep at t = " + format_number(t) + " s"),
-           d.status;
+                "the chain's implicit step did not converge even at the smallest substep at t = " + format_number(t) + " s");
   if (cs == ChainStatus::kNonFinite)
-    return fail(d, RunStatus::kNonFinite, "non-finite chain state or input at t = " + format_number(t) + " s"), d.status;
+    return fail(d, RunStatus::kNonFinite, "non-finite chain state or input at t = " + format_number(t) + " s");
   const double wmax = std::max(d.chain_w[0].cwiseAbs().maxCoeff(), d.chain_w[1].cwiseAbs().maxCoeff());
-  if (!std::isfinite(wmax)) return fail(d, RunStatus::kNonFinite, "non-finite vertebra angle at t = " + format_number(t) + " s"), d.status;
+  if (!std::isfinite(wmax)) return fail(d, RunStatus::kNonFinite, "non-finite vertebra angle at t = " + format_number(t) + " s");
   if (wmax > m.plant.max_angle)
-    return fail(d, RunStatus::kDiverged, "an angle exceeded integrator.max_angle = " + format_number(m.plant.max_angle) +
-                                             " rad at t = " + format_number(t) + " s"),
-           d.status;
+    return fail(d, RunStatus::kDiverged, diverged_message(m, t));
   return RunStatus::kRunning;
 }
 
@@ -369,13 +372,10 @@ RunStatus step(const Model& m, Data& d) {
     ++d.step;
     d.t = d.plant.t = static_cast<double>(d.step) * dt;  // no drift from repeated additions
     if (ps == PlantStatus::kNonFinite) {
-      fail(d, RunStatus::kNonFinite, "non-finite state or torque at t = " + format_number(d.t) + " s");
-      return d.status;
+      return fail(d, RunStatus::kNonFinite, "non-finite state or torque at t = " + format_number(d.t) + " s");
     }
     if (ps == PlantStatus::kDiverged) {
-      fail(d, RunStatus::kDiverged, "an angle exceeded integrator.max_angle = " + format_number(m.plant.max_angle) +
-                                        " rad at t = " + format_number(d.t) + " s");
-      return d.status;
+      return fail(d, RunStatus::kDiverged, diverged_message(m, d.t));
     }
     internal::sense(m, d);
   }
