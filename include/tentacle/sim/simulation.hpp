@@ -9,14 +9,16 @@
 ///
 /// `step` advances one integrator step dt:
 ///   1. phase bookkeeping: at a phase boundary, switch the lock layout (spec §3.3), design the phase's
-///      controller from the design model (control/controller_design.hpp) and declare its law to the plant;
-///   2. sense: every sensor reads the plant through its own linear functional (exact), then through its
-///      sampling model (rate, delay, noise, quantisation) into `Data::readings`;
-///   3. control: a sampled controller computes the torque from `Data::readings` only, at its rate, held
+///      controller from the design model (control/controller_design.hpp), declare its law to the plant, and
+///      re-read the sensors on the new phase's sensing domain;
+///   2. control, on the readings of the current state (taken at the end of the previous step, or by
+///      make_data): a sampled controller computes the torque from `Data::readings` only, at its rate, held
 ///      between updates (zero-order hold), then saturation and rate limits; a continuous controller (the
 ///      paper's ideal analogue law, ControlTiming::kContinuous) is applied inside the implicit integrator
 ///      through its LinearLaw composed with the sensor functionals; an open-loop phase follows its schedule;
-///   4. integrate the plant (plant/distributed_plant.hpp) and check for non-finite or diverging values.
+///   3. integrate the plant and check for non-finite or diverging values;
+///   4. sense the new state: every sensor reads the plant through its own linear functional (exact), then
+///      through its sampling model (rate, delay, noise, quantisation) into `Data::readings`.
 /// After a failure the status stays failed and the data hold the last state reached.
 ///
 /// Plants: `plant.kind = distributed` integrates `Model::plant`; `plant.kind = chain` integrates the vertebra
