@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "certificate_internal.hpp"
+#include "tentacle/sensing/sensing_domain.hpp"
 
 namespace tentacle {
 
@@ -92,6 +93,11 @@ std::vector<CertificateTarget> certificate_targets(const ScenarioSpec& spec, std
       note("phase " + std::to_string(i) + " (" + name + "): no theorem1/theorem2 controller, not checked");
       continue;
     }
+    // the law's sensors must see the free interval [s_a, s_b] (the same rule as validate(); sensing_domain.hpp)
+    const int K = static_cast<int>(plant.segments.size());
+    const bool lock_ok = std::all_of(ph.locked.begin(), ph.locked.end(), [K](int k) { return k >= 1 && k <= K; });
+    if (lock_ok && K > 0 && std::is_sorted(plant.segments.begin(), plant.segments.end()))
+      check_phase_sensing(d, spec, ph, path);
     double l = plant.length;
     if (c.kind == ControllerKind::kTheorem1 && !width_checked) {
       need(d, "sensors.angle_network.width", w, true);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tentacle/core/diagnostics.hpp"
 #include "tentacle/plant/distributed_statics.hpp"
 
 namespace tentacle {
@@ -91,8 +92,10 @@ Theorem1Design design_theorem1(const DistributedModel& m, int layout, const Angl
     const auto& lit = d.omega_lit[ch];
     const int N = m.n_nodes - 1;
     d.kappa_lit_tip[ch] = (3.0 * lit(N) - 4.0 * lit(N - 1) + lit(N - 2)) / (2.0 * m.ds);
+    // mean curvature over the free interval [s_a, s_b] (s_b = s(last_free): the tip, or a distal lock)
     const int a_node = std::max(0, lay.neumann_left ? 0 : lay.first_free - 1);
-    d.kappa_target[ch] = (lit(N) - lit(a_node)) / std::max(m.spec.length - sa, 1e-12);
+    const int b_node = lay.all_locked ? N : lay.last_free;
+    d.kappa_target[ch] = (lit(b_node) - lit(a_node)) / std::max(m.s(b_node) - sa, 1e-12);
   }
   // desired state
   auto equilibrium = [&](const Channels& tau, std::array<Eigen::VectorXd, 2>& w) {
@@ -138,8 +141,19 @@ Theorem1Design design_theorem1(const DistributedModel& m, int layout, const Angl
         t1 = t2;
       }
       if (!converged) {
-        d.message = "desired state: the secant iteration for tau_d did not converge";
+        d.message = "desired state: the secant iteration for tau_d did not converge in 60 iterations";
         return d;
+      }
+      // the loop also stops when the secant stagnates (F(t1) == F(t0), a torque that no longer moves the WSV):
+      // success only if the residual is small (as in design_theorem2)
+      for (int ch = 0; ch < m.n_channels; ++ch) {
+        if (std::abs(f0[ch]) > 1e-9) {
+          d.message = std::string("desired state: the secant iteration for tau_d stagnated (channel ") +
+                      (ch == 0 ? "theta" : "q") + ": the WSV does not move with the torque, F(tau) = " +
+                      format_number(f0[ch]) + " rad at tau = " + format_number(t0[ch]) +
+                      " N m); the network's weight on the free interval is too small to reach the target";
+          return d;
+        }
       }
       tau_d = t0;
       d.omega_d = w;

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 #include <string>
+
+#include "tentacle/core/diagnostics.hpp"
 
 namespace tentacle {
 
@@ -18,22 +21,34 @@ int segment_end_node(const PlantSpec& p, int k) {  // node index of s_k (k = 0..
   return static_cast<int>(std::lround(p.segments[k - 1] / p.length * p.nodes));
 }
 
-// (1 + g beta) I - g^2 A, factored, and its torque column u = matrix^{-1} (g tip_gain e_last)
-void build_stage(const ChannelOperator& op, double g, double dt, ImplicitStage& st) {
+// the Thomas recurrence of Tridiagonal::factor, checked with a relative tolerance: false when a pivot
+// d_i - l_i c'_{i-1} vanishes against its terms (the stage matrix is singular to working precision)
+bool pivots_regular(const Eigen::VectorXd& lo, const Eigen::VectorXd& di, const Eigen::VectorXd& up) {
+  double c_prev = 0.0;
+  for (Eigen::Index i = 0; i < di.size(); ++i) {
+    const double t = i > 0 ? lo(i) * c_prev : 0.0, pivot = di(i) - t;
+    if (!std::isfinite(pivot) || std::abs(pivot) <= 1e-12 * (std::abs(di(i)) + std::abs(t))) return false;
+    c_prev = (i + 1 < di.size() ? up(i) : 0.0) / pivot;
+  }
+  return true;
+}
+
+// (1 + g beta) I - g^2 A, factored, and its torque column u = matrix^{-1} (g tip_gain e_last); false when singular
+bool build_stage(const ChannelOperator& op, double g, ImplicitStage& st) {
   const int n = static_cast<int>(op.a_diag.size());
   st.g = g;
   const Eigen::VectorXd lo = -g * g * op.a_lower, up = -g * g * op.a_upper;
   const Eigen::VectorXd di = Eigen::VectorXd::Constant(n, 1.0 + g * op.beta) - g * g * op.a_diag;
-  if (!st.matrix.factor(lo, di, up))
-    throw std::runtime_error("distributed plant: the implicit stage matrix is singular (dt = " + std::to_string(dt) +
-                             ")");
+  if (!pivots_regular(lo, di, up) || !st.matrix.factor(lo, di, up)) return false;
   st.u = Eigen::VectorXd::Zero(n);
   st.u(n - 1) = g * op.tip_gain;
   st.matrix.solve_in_place(st.u);
+  return st.u.allFinite();
 }
 
+// the operator of one channel on one layout; a singular stage matrix goes to diags as an integrator.dt problem
 ChannelOperator build_operator(const PlantSpec& p, const ChannelParams& cp, double sigma_c, const PlantLayout& lay,
-                               IntegratorScheme scheme, double dt) {
+                               IntegratorScheme scheme, double dt, const std::string& where, Diagnostics& diags) {
   ChannelOperator op;
   const int n = lay.n_free();
   if (n == 0) return op;
@@ -58,10 +73,134 @@ ChannelOperator build_operator(const PlantSpec& p, const ChannelParams& cp, doub
   }
   op.source = -cdiag * kRest;
   op.beta = cp.b / cp.I_rho;
-  if (scheme == IntegratorScheme::kArs222 || scheme == IntegratorScheme::kSbdf2)
-    build_stage(op, kGamma * dt, dt, op.ars);
-  if (scheme == IntegratorScheme::kSbdf2) build_stage(op, 2.0 * dt / 3.0, dt, op.bdf);
+  const auto stage = [&](double g, ImplicitStage& st, const char* name) {
+    if (build_stage(op, g, st)) return;
+    diags.add("integrator.dt", format_number(dt),
+              std::string("the implicit ") + name + " stage matrix (1 + g b / I_rho) I - g^2 A (g = " + format_number(g) +
+                  " s) of " + where + " is singular: the C term c / I_rho = " + format_number(cp.c / cp.I_rho) +
+                  " 1/s^2 outweighs elasticity and damping at this step; reduce integrator.dt");
+  };
+  if (scheme == IntegratorScheme::kArs222 || scheme == IntegratorScheme::kSbdf2) stage(kGamma * dt, op.ars, "ARS222");
+  if (scheme == IntegratorScheme::kSbdf2) stage(2.0 * dt / 3.0, op.bdf, "SBDF2");
   return op;
+}
+
+std::string int_list(const std::vector<int>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+// The rules of compile_distributed (distributed_plant.hpp), every problem at once.
+Diagnostics validate_distributed(const PlantSpec& p, const IntegratorSpec& integ,
+                                 const std::vector<std::vector<int>>& patterns) {
+  Diagnostics d;
+  const auto positive = [&](const std::string& f, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) d.add(f, format_number(v), "must be > 0 and finite");
+  };
+  const auto non_negative = [&](const std::string& f, double v) {
+    if (!(v >= 0.0) || !std::isfinite(v)) d.add(f, format_number(v), "must be >= 0 and finite");
+  };
+  positive("plant.length", p.length);
+  const bool l_ok = p.length > 0.0 && std::isfinite(p.length);
+  if (p.nodes < 2 || p.nodes > 100000) d.add("plant.nodes", std::to_string(p.nodes), "must be in [2, 100000]");
+  if (p.dimension != 2 && p.dimension != 3) d.add("plant.dimension", std::to_string(p.dimension), "must be 2 or 3");
+  if (p.c_sign != 1 && p.c_sign != -1) d.add("plant.c_sign", std::to_string(p.c_sign), "must be +1 or -1");
+  for (int ch = 0; ch < (p.dimension == 3 ? 2 : 1); ++ch) {
+    const ChannelParams& cp = ch == 0 ? p.theta : p.q;
+    const std::string f = ch == 0 ? "plant.theta" : "plant.q";
+    positive(f + ".I_rho", cp.I_rho);
+    positive(f + ".EI", cp.EI);
+    non_negative(f + ".b", cp.b);
+    non_negative(f + ".c", cp.c);
+  }
+  positive("integrator.dt", integ.dt);
+  positive("integrator.max_angle", integ.max_angle);
+  const auto& seg = p.segments;
+  const int K = static_cast<int>(seg.size());
+  if (seg.empty()) d.add("plant.segments", "[]", "must list the segment ends s_1 < ... < s_K = plant.length");
+  bool seg_ok = !seg.empty();
+  for (int k = 0; k < K; ++k) {
+    const double prev = k == 0 ? 0.0 : seg[k - 1];
+    if (!(seg[k] > prev) || !std::isfinite(seg[k])) {
+      d.add("plant.segments[" + std::to_string(k) + "]", format_number(seg[k]),
+            "must be finite and > " + format_number(prev) + " (strictly increasing from the base)");
+      seg_ok = false;
+    }
+  }
+  if (seg_ok && l_ok && std::abs(seg.back() - p.length) > 1e-12 * p.length) {
+    d.add("plant.segments[" + std::to_string(K - 1) + "]", format_number(seg.back()),
+          "the last segment end must equal plant.length = " + format_number(p.length));
+    seg_ok = false;
+  }
+  // segment ends on grid nodes: the lock boundary is never moved silently
+  if (seg_ok && l_ok && p.nodes >= 2 && p.nodes <= 100000) {
+    const auto fits = [&](int N) {
+      for (double sk : seg) {
+        const double r = sk * N / p.length;
+        if (std::abs(r - std::round(r)) > 1e-9) return false;
+      }
+      return true;
+    };
+    if (!fits(p.nodes)) {
+      int suggest = 0;
+      for (int N = p.nodes + 1; N <= 100000 && suggest == 0; ++N)
+        if (fits(N)) suggest = N;
+      for (int k = 0; k < K; ++k) {
+        const double r = seg[k] * p.nodes / p.length;
+        if (std::abs(r - std::round(r)) <= 1e-9) continue;
+        const double ds = p.length / p.nodes;
+        d.add("plant.segments[" + std::to_string(k) + "]", format_number(seg[k]),
+              "must lie on a grid node of plant.nodes = " + std::to_string(p.nodes) + " (nearest: s = " +
+                  format_number(std::floor(r) * ds) + " and s = " + format_number(std::ceil(r) * ds) + "); " +
+                  (suggest > 0 ? "plant.nodes = " + std::to_string(suggest) + " puts every segment end on a node"
+                               : std::string("no plant.nodes up to 100000 puts every segment end on a node")));
+      }
+    }
+  }
+  for (std::size_t j = 0; j < patterns.size(); ++j) {
+    const std::vector<int>& lk = patterns[j];
+    const std::string f = "lock_patterns[" + std::to_string(j) + "]";
+    bool ok = true;
+    for (int k : lk)
+      if (k < 1 || k > K) {
+        d.add(f, int_list(lk), "segment " + std::to_string(k) + " is not an index in 1.." + std::to_string(K));
+        ok = false;
+      }
+    const std::set<int> set(lk.begin(), lk.end());
+    if (set.size() != lk.size()) {
+      d.add(f, int_list(lk), "must not repeat a segment");
+      ok = false;
+    }
+    if (!ok || set.empty()) continue;
+    const int m = static_cast<int>(set.size());
+    if (*set.rbegin() != m && *set.begin() != K - m + 1)
+      d.add(f, int_list(lk), "the locked segments must be the first ones, the last ones or all (one free interval)");
+  }
+  return d;
+}
+
+// SuffixFeedback of the active layout for the law (a, b); lock_ref must hold the phase's lock angles.
+void fold_suffix_feedback(const DistributedModel& m, DistributedData& d, const std::array<const Eigen::VectorXd*, 2>& a,
+                          const std::array<const Eigen::VectorXd*, 2>& b) {
+  const PlantLayout& lay = m.layouts[d.layout];
+  SuffixFeedback& f = d.fb_suffix;
+  f = SuffixFeedback{};
+  f.last_free = lay.last_free;
+  if (lay.all_locked || lay.last_free + 1 >= m.n_nodes) return;
+  const int L = lay.last_free;
+  for (int ch = 0; ch < m.n_channels; ++ch) {
+    if ((a[ch] != nullptr && a[ch]->size() != m.n_nodes) || (b[ch] != nullptr && b[ch]->size() != m.n_nodes))
+      return;  // set_feedback throws on the size
+    for (int i = L + 1; i < m.n_nodes; ++i) {
+      if (a[ch] != nullptr) {
+        f.a_sum[ch] += (*a[ch])(i);
+        f.a_const[ch] += (*a[ch])(i) * (d.lock_ref[ch](i) - d.lock_ref[ch](L));
+      }
+      if (b[ch] != nullptr) f.b_sum[ch] += (*b[ch])(i);
+    }
+    f.active = f.active || a[ch] != nullptr || b[ch] != nullptr;
+  }
 }
 
 }  // namespace
@@ -94,6 +233,7 @@ PlantLayout make_layout(const PlantSpec& p, const std::vector<int>& locked) {
 
 DistributedModel compile_distributed(const PlantSpec& plant, const IntegratorSpec& integ,
                                      const std::vector<std::vector<int>>& lock_patterns) {
+  if (Diagnostics diags = validate_distributed(plant, integ, lock_patterns); !diags.ok()) throw InputError(diags);
   DistributedModel m;
   m.spec = plant;
   m.scheme = integ.scheme;
@@ -105,20 +245,19 @@ DistributedModel compile_distributed(const PlantSpec& plant, const IntegratorSpe
   m.s = Eigen::VectorXd::LinSpaced(m.n_nodes, 0.0, plant.length);
   m.params = {plant.theta, plant.q};
   m.sigma_c = plant.c_sign;
-  for (const auto& locked : lock_patterns) {
+  Diagnostics singular;
+  const auto add_layout = [&](const std::vector<int>& locked) {
     m.layouts.push_back(make_layout(plant, locked));
     std::array<ChannelOperator, 2> ops;
     for (int ch = 0; ch < m.n_channels; ++ch)
-      ops[ch] = build_operator(plant, m.params[ch], m.sigma_c, m.layouts.back(), m.scheme, m.dt);
+      ops[ch] = build_operator(plant, m.params[ch], m.sigma_c, m.layouts.back(), m.scheme, m.dt,
+                               std::string(ch == 0 ? "plant.theta" : "plant.q") + " with locked = " + int_list(locked),
+                               singular);
     m.ops.push_back(std::move(ops));
-  }
-  if (m.layouts.empty()) {
-    m.layouts.push_back(make_layout(plant, {}));
-    std::array<ChannelOperator, 2> ops;
-    for (int ch = 0; ch < m.n_channels; ++ch)
-      ops[ch] = build_operator(plant, m.params[ch], m.sigma_c, m.layouts.back(), m.scheme, m.dt);
-    m.ops.push_back(std::move(ops));
-  }
+  };
+  for (const auto& locked : lock_patterns) add_layout(locked);
+  if (m.layouts.empty()) add_layout({});
+  if (!singular.ok()) throw InputError(singular);
   return m;
 }
 
@@ -206,6 +345,7 @@ void set_feedback(const DistributedModel& m, DistributedData& d, const std::arra
   d.fb_a = a;
   d.fb_b = b;
   restart_history(d);
+  fold_suffix_feedback(m, d, a, b);
   for (int ch = 0; ch < m.n_channels; ++ch) {
     if (a[ch] != nullptr && a[ch]->size() != m.n_nodes)
       throw std::invalid_argument("set_feedback: a has size " + std::to_string(a[ch]->size()) + ", expected " +
@@ -227,6 +367,8 @@ void set_feedback(const DistributedModel& m, DistributedData& d, const std::arra
         if (b[ch] != nullptr) c += (*b[ch])(i);
         fb->c[ch](k) = c;
       }
+      // a rigid locked suffix moves with the last free node: its feedback acts there (SuffixFeedback)
+      fb->c[ch](n - 1) += st->g * d.fb_suffix.a_sum[ch] + d.fb_suffix.b_sum[ch];
       fb->cu[ch] = fb->c[ch].head(n).dot(st->u);
     }
   }
@@ -263,6 +405,7 @@ const char* to_string(PlantStatus s) {
     case PlantStatus::kOk: return "ok";
     case PlantStatus::kNonFinite: return "non_finite";
     case PlantStatus::kDiverged: return "diverged";
+    case PlantStatus::kSingularFeedback: return "singular_feedback";
   }
   return "unknown";
 }

@@ -15,6 +15,23 @@ double offset_at(const BoundaryTorque& u, int ch, double t) {
   return u.schedule != nullptr ? u.schedule->eval(ch, t - u.schedule_t0) : u.offset[ch];
 }
 
+// a . w of the law with a rigid locked suffix folded into the last free node L (SuffixFeedback): the suffix's
+// entries of w are not read (they may be stale inside a step), w_L stands for them.
+double law_aw(const DistributedData& d, const Eigen::VectorXd& a, const Eigen::VectorXd& w, int ch) {
+  const SuffixFeedback& f = d.fb_suffix;
+  if (!f.active) return a.dot(w);
+  const int L = f.last_free;
+  return a.head(L + 1).dot(w.head(L + 1)) + f.a_sum[ch] * w(L) + f.a_const[ch];
+}
+
+// b . v of the law, suffix folded likewise (v_i = v_L on the suffix).
+double law_bv(const DistributedData& d, const Eigen::VectorXd& b, const Eigen::VectorXd& v, int ch) {
+  const SuffixFeedback& f = d.fb_suffix;
+  if (!f.active) return b.dot(v);
+  const int L = f.last_free;
+  return b.head(L + 1).dot(v.head(L + 1)) + f.b_sum[ch] * v(L);
+}
+
 // (A w)_k + constant terms on the free nodes: elasticity, C term, Dirichlet coupling, tip torque.
 double linear_row(const ChannelOperator& op, const PlantLayout& lay, const Eigen::VectorXd& w, int k, double tau) {
   const int n = lay.n_free();
@@ -41,8 +58,8 @@ void stage_update(double* __restrict v, const double* __restrict u, double* __re
 // w: Rw over all nodes on entry (frozen nodes hold their angles), W on the free nodes on return; rv: Rv on the
 // free nodes, replaced by V. tau_end (if not null) receives tau(W, V): with c = g a + b on the free nodes,
 // tau = tau_known + c . V and the Sherman-Morrison scalar s is exactly c . V (frozen nodes: a . w is in
-// tau_known, v = 0; exact only without a rigid locked suffix, which moves after the stage). Returns false when
-// the feedback makes the stage singular.
+// tau_known, v = 0; a rigid locked suffix: its a and b are folded into the last free node, law_aw and c).
+// Returns false when the feedback makes the stage singular.
 bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch, double ts, const BoundaryTorque& u,
                     const ImplicitStage& st, const FeedbackCache& fb, Eigen::VectorXd& w, Eigen::Ref<Eigen::VectorXd> rv,
                     double* tau_end = nullptr) {
@@ -51,7 +68,7 @@ bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch,
   const int n = lay.n_free(), f = lay.first_free;
   const double gd = st.g;
   double tau_known = offset_at(u, ch, ts);
-  if (u.a[ch] != nullptr) tau_known += u.a[ch]->dot(w);
+  if (u.a[ch] != nullptr) tau_known += law_aw(d, *u.a[ch], w, ch);
   // z = Rv + gd (A Rw + constant terms): the uniform interior rows in one pass, the two end rows in full
   const auto x = w.segment(f, n);
   if (n > 2)
@@ -63,8 +80,9 @@ bool implicit_stage(const DistributedModel& m, const DistributedData& d, int ch,
   // rank-one feedback correction (Sherman-Morrison): V = V0 + s u, s = c . V0 / (1 - c . u), so c . V = s
   double s = 0.0;
   if (u.a[ch] != nullptr || u.b[ch] != nullptr) {
+    // 1 - c.u vanishing against its terms: the law makes the stage singular (PlantStatus::kSingularFeedback)
     const double denom = 1.0 - fb.cu[ch];
-    if (denom == 0.0 || !std::isfinite(denom)) return false;
+    if (!std::isfinite(denom) || std::abs(denom) <= 1e-10 * (1.0 + std::abs(fb.cu[ch]))) return false;
     s = fb.c[ch].head(n).dot(rv) / denom;
   }
   stage_update(rv.data(), st.u.data(), w.data() + f, n, s, gd);
@@ -89,8 +107,8 @@ PlantStatus finish_step(const DistributedModel& m, DistributedData& d, const Bou
       }
     }
     double tau = 0.0;
-    if (tau_stage != nullptr && !suffix) {
-      tau = (*tau_stage)[ch];
+    if (tau_stage != nullptr) {
+      tau = (*tau_stage)[ch];  // the law at the end-of-step state, suffix folded (implicit_stage)
     } else {
       tau = offset_at(u, ch, d.t);
       if (u.a[ch] != nullptr) tau += u.a[ch]->dot(d.w[ch]);
@@ -119,7 +137,7 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
     d.rv[ch].segment(f, n) = V2;  // Rv of stage 2, for I2 below
     d.wk[ch] = d.w[ch];
     if (!implicit_stage(m, d, ch, d.t + gd, u, m.ops[d.layout][ch].ars, d.fb_ars, d.wk[ch], V2))
-      return PlantStatus::kNonFinite;
+      return PlantStatus::kSingularFeedback;
     // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
     d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) * (1.0 / gd);
   }
@@ -132,7 +150,7 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
     V3 += dt * ((1.0 - kGamma) * d.i2[ch].segment(f, n) + (kDelta * inv) * d.g1[ch].segment(f, n) +
                 ((1.0 - kDelta) * inv) * d.g2[ch].segment(f, n));
     if (!implicit_stage(m, d, ch, d.t + dt, u, m.ops[d.layout][ch].ars, d.fb_ars, d.w[ch], V3, &tau[ch]))
-      return PlantStatus::kNonFinite;
+      return PlantStatus::kSingularFeedback;
   }
   return finish_step(m, d, u, &tau);
 }
@@ -183,7 +201,7 @@ PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const Boun
     bdf2_history_pass(d.w[ch].data() + f, d.v[ch].data() + f, d.w_prev[ch].data() + f, d.v_prev[ch].data() + f,
                       d.g1[ch].data() + f, d.h_prev[ch].data() + f, n, st.g / m.params[ch].I_rho);
     if (!implicit_stage(m, d, ch, d.t + m.dt, u, st, d.fb_bdf, d.w[ch], d.v[ch].segment(f, n), &tau[ch]))
-      return PlantStatus::kNonFinite;
+      return PlantStatus::kSingularFeedback;
     d.g1[ch].swap(d.h_prev[ch]);
   }
   return finish_step(m, d, u, &tau);
@@ -197,8 +215,8 @@ void rk4_rhs(const DistributedModel& m, DistributedData& d, int k, double t, con
   for (int ch = 0; ch < m.n_channels; ++ch) {
     const ChannelOperator& op = m.ops[d.layout][ch];
     double tau = offset_at(u, ch, t);
-    if (u.a[ch] != nullptr) tau += u.a[ch]->dot(d.wk[ch]);
-    if (u.b[ch] != nullptr) tau += u.b[ch]->dot(d.vk[ch]);
+    if (u.a[ch] != nullptr) tau += law_aw(d, *u.a[ch], d.wk[ch], ch);
+    if (u.b[ch] != nullptr) tau += law_bv(d, *u.b[ch], d.vk[ch], ch);
     const double inv = 1.0 / m.params[ch].I_rho;
     d.kw[ch][k].setZero();
     d.kv[ch][k].setZero();

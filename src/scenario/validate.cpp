@@ -9,6 +9,7 @@
 
 #include "checks.hpp"
 #include "tentacle/scenario/enum_names.hpp"
+#include "tentacle/sensing/sensing_domain.hpp"
 
 namespace tentacle {
 namespace {
@@ -241,7 +242,11 @@ void check_phases(Diagnostics& d, const Context& c) {
     const std::string p = "phases[" + std::to_string(i) + "]";
     const PhaseSpec& ph = phases[i];
     if (positive(d, p + ".duration", ph.duration)) multiple_of_dt(d, p + ".duration", ph.duration, c.dt, c.dt_ok, 1);
+    const std::size_t n_before_lock = d.items().size();
     check_locked(d, p + ".locked", ph.locked, K);
+    // a controlled phase's sensors must see the free interval [s_a, s_b] (sensing/sensing_domain.hpp)
+    if (d.items().size() == n_before_lock && K > 0 && std::is_sorted(c.spec.plant.segments.begin(), c.spec.plant.segments.end()))
+      check_phase_sensing(d, c.spec, ph, p + ".controller");
     if (!ph.pressure.empty() && static_cast<int>(ph.pressure.size()) != K)
       d.add(p + ".pressure", list_text(ph.pressure),
             "must be empty or give one pressure per segment (" + std::to_string(K) + ")");

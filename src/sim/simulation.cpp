@@ -10,6 +10,7 @@
 #include "tentacle/control/check_gains.hpp"
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/scenario/validate.hpp"
+#include "tentacle/sensing/sensing_domain.hpp"
 
 namespace tentacle {
 
@@ -90,15 +91,15 @@ Model compile(const ScenarioSpec& spec) {
     p.n_steps = std::llround(p.spec.duration / dt);
     p.t_start = t;
     p.t_end = t + static_cast<double>(p.n_steps) * dt;
-    const PlantLayout& lay = m.plant.layouts[p.layout];
-    const double s_active = lay.all_locked ? l : (lay.neumann_left ? 0.0 : m.plant.s(lay.first_free - 1));
-    p.sensing_begin = p.spec.controller.network == NetworkDomain::kWhole ? 0.0 : s_active;
+    // the free interval [s_a, s_b]: readings, chi and G at s_b where the tip couple acts (sensing_domain.hpp)
+    const SensingDomain dom = sensing_domain(spec.plant, p.spec.locked, p.spec.controller.network);
+    p.sensing_begin = dom.begin;
     if (m.has_network) {
-      p.network = compile_angle_network(spec.sensors.angle_network, m.basis, p.sensing_begin, l);
+      p.network = compile_angle_network(spec.sensors.angle_network, m.basis, dom.begin, dom.end);
       if (m.is_chain) {
         BackboneBasis nodes;
         nodes.s = m.plant.s;
-        p.design_network = compile_angle_network(spec.sensors.angle_network, nodes, p.sensing_begin, l);
+        p.design_network = compile_angle_network(spec.sensors.angle_network, nodes, dom.begin, dom.end);
       } else {
         p.design_network = p.network;
       }
@@ -376,6 +377,11 @@ RunStatus step(const Model& m, Data& d) {
     }
     if (ps == PlantStatus::kDiverged) {
       return fail(d, RunStatus::kDiverged, diverged_message(m, d.t));
+    }
+    if (ps == PlantStatus::kSingularFeedback) {
+      return fail(d, RunStatus::kSolverFailed,
+                  "the continuous law makes the implicit stage singular (Sherman-Morrison 1 - c.u ~ 0) at t = " +
+                      format_number(d.t) + " s: reduce the gains or integrator.dt");
     }
     internal::sense(m, d);
   }

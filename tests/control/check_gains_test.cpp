@@ -103,8 +103,17 @@ TEST(CheckGains, PaperScenarioFailsOnlyTheorem1AtM10) {
   EXPECT_TRUE(certify(CertificateVariant::kTheorem1Corrected, fixed).holds());
   EXPECT_FALSE(r.checks[2].suggestion.has_value());
   EXPECT_FALSE(r.checks[2].synthesis.has_value());
-  // Poles of the reduced model follow the theorem.
+  // Poles of the reduced models, solved here: Theorem 1 I s^2 + (b + k2) s + (EI Lambda - c + k1) = 0 (-10.97),
+  // Theorem 2 (l^2 I/2) s^2 + (l^2 b/2 + K2) s + (K1 - l^2 c/2) = 0 on the moving length of phase 2 (-3.11)
+  const auto slow_root = [](double a, double b, double c) { return (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a); };
+  const CertificateChannel& i0 = r.checks[0].target.inputs;
+  const double S = i0.EI * i0.Lambda - i0.c;
+  EXPECT_NEAR(r.checks[0].poles.slow.real(), slow_root(i0.I_rho, i0.b + i0.k2, S + i0.k1), 1e-9);
   EXPECT_NEAR(r.checks[0].poles.slow.real(), -10.97, 5e-3);
+  const CertificateChannel& i2 = r.checks[2].target.inputs;
+  const double l2 = i2.l * i2.l;
+  EXPECT_NEAR(r.checks[2].poles.slow.real(),
+              slow_root(l2 * i2.I_rho / 2, l2 * i2.b / 2 + i2.k2, i2.k1 - l2 * i2.c / 2), 1e-9);
   EXPECT_NEAR(r.checks[2].poles.slow.real(), -3.11, 5e-3);
 
   ScenarioSpec ok = paper_scenario();
@@ -123,6 +132,33 @@ TEST(CheckGains, RejectsABadSynthesisGamma) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "check_gains: expected a synthesis gamma > 0 and finite, got 0");
   }
+}
+
+// A law whose sensor lies on a locked segment has no feedback: not certified, an input error naming it (the
+// certificate is computed on the free interval [s_a, s_b] only; sensing/sensing_domain.hpp).
+TEST(CertificateTargets, ASensorOnALockedSegmentIsAnInputError) {
+  ScenarioSpec s;
+  s.plant.dimension = 3;
+  s.phases = {phase("coil", ControllerKind::kTheorem2, {25, 15}, {8, 4}, 0, {2}),
+              phase("net", ControllerKind::kTheorem1, {20, 20}, {8, 8}, 0, {2})};
+  s.sensors.angle_network.positions = {0.0, 1.0};  // nothing reaches s_b = 0.5
+  try {
+    (void)certificate_targets(s);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.diagnostics().to_string();
+    EXPECT_NE(m.find("phases[0].controller.kind = theorem2: the tip curvature sensor (at s = 1) lies on locked "
+                     "segment 2 (locked = [2]): it reads a rigid part and law (4.5) has no feedback"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("phases[1].controller.kind = theorem1: no angle-sensor weight reaches s_b = 0.5"), std::string::npos)
+        << m;
+    EXPECT_NE(m.find("on locked segments: sensors.angle_network.positions[1] = 1 (segment 2)"), std::string::npos) << m;
+  }
+  // with a sensor at s_b = 0.5 the Theorem 1 phase is checked (and the proximal lock of Theorem 2 too)
+  s.sensors.angle_network.positions = {0.0, 0.5, 1.0};
+  s.phases[0].locked = {1};
+  EXPECT_EQ(certificate_targets(s).size(), 4u);
 }
 
 }  // namespace

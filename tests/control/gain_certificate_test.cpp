@@ -134,12 +134,37 @@ TEST(Theorem1Corrected, HoldsWithK2Of30) {
   }
 }
 
-TEST(Theorem1Corrected, SmallerBoundsAndTheInfeasibilityThreshold) {
+// Independent of the library's scan: (C1)-(C3) written out here (gain_certificate.hpp), feasibility by a dense
+// linear scan of alpha over (0, sqrt(S / I_rho)) (C1's window), the threshold in M by bisection.
+bool corrected_t1_feasible_by_brute_force(const CertificateChannel& c) {
+  const double S = c.EI * c.Lambda - c.sigma_c * c.c;
+  if (!(S > 0)) return false;
+  const double amax = std::sqrt(S / c.I_rho);
+  const int n = 400000;
+  for (int i = 1; i < n; ++i) {
+    const double a = amax * i / n;
+    const double c2 = c.b + c.k2 - a * c.I_rho - c.M;
+    const double q = (c.k1 + a * (c.b + c.k2) + c.M * (1 + a)) / 2;
+    if (S - a * a * c.I_rho > 0 && c2 > 0 && c2 * a * (S + c.k1 - c.M) - q * q > 0) return true;
+  }
+  return false;
+}
+
+TEST(Theorem1Corrected, SmallerBoundsAndTheInfeasibilityThresholdOfAnIndependentSolve) {
   expect_best(V::kTheorem1Corrected, paper(20, 8, 1.0), 2.42, 0.071, 5e-3, 5e-4);
   expect_best(V::kTheorem1Corrected, paper(20, 8, 0.0032), 2.61, 0.090, 5e-3, 5e-4);
-  // "Infeasible for M >~ 4.5" (measured threshold 4.42).
-  EXPECT_TRUE(certify(V::kTheorem1Corrected, paper(20, 8, 4.4)).holds());
-  EXPECT_FALSE(certify(V::kTheorem1Corrected, paper(20, 8, 4.5)).holds());
+  // "Infeasible for M >~ 4.5": the threshold from the brute-force scan, then the library on both sides of it
+  double lo = 0.0, hi = 10.0;  // feasible at 0, not at 10 (k2 = 8 < M - b)
+  ASSERT_TRUE(corrected_t1_feasible_by_brute_force(paper(20, 8, lo)));
+  ASSERT_FALSE(corrected_t1_feasible_by_brute_force(paper(20, 8, hi)));
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (corrected_t1_feasible_by_brute_force(paper(20, 8, mid)) ? lo : hi) = mid;
+  }
+  RecordProperty("threshold_M", std::to_string(lo));
+  EXPECT_NEAR(lo, 4.42, 0.01);  // the figure quoted in the docs
+  EXPECT_TRUE(certify(V::kTheorem1Corrected, paper(20, 8, lo * (1 - 1e-3))).holds()) << lo;
+  EXPECT_FALSE(certify(V::kTheorem1Corrected, paper(20, 8, lo * (1 + 1e-3))).holds()) << lo;
 }
 
 TEST(Theorem2Printed, EquationFourSixFailsAtM10) {

@@ -64,8 +64,11 @@ TEST(Backbone, TrapezoidRuleIsSecondOrder) {
   auto th = [](double s) { return kPi2 + 10 * s; };
   auto q = [](double s) { return kPi2 + 0.2 * s; };
   const Vec3 ref = tip_of(th, q, 64000);
-  const double e1 = (tip_of(th, q, 50) - ref).norm(), e2 = (tip_of(th, q, 100) - ref).norm();
-  EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.05);
+  // observed order over a refinement sequence, the data printed on failure
+  const double e1 = (tip_of(th, q, 50) - ref).norm(), e2 = (tip_of(th, q, 100) - ref).norm(),
+               e3 = (tip_of(th, q, 200) - ref).norm();
+  EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.05) << e1 << " " << e2 << " " << e3;
+  EXPECT_NEAR(std::log2(e2 / e3), 2.0, 0.05) << e1 << " " << e2 << " " << e3;
 }
 
 TEST(Backbone, FrameIsRightHandedOrthonormal) {

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "tentacle/plant/distributed_plant.hpp"
 
@@ -38,18 +39,36 @@ double energy_drift(IntegratorScheme scheme, double dt, BaseCondition base) {
   return std::abs(energy(m, d, {0, 0}) - e0) / std::abs(e0);
 }
 
+// the drift at dt, dt/2, dt/4 and the two observed orders (data printed on failure)
+struct Drifts {
+  double e[3];
+  double p1, p2;
+  std::string data;
+};
+Drifts drifts(IntegratorScheme scheme, double dt, BaseCondition base) {
+  Drifts d{};
+  for (int k = 0; k < 3; ++k) d.e[k] = energy_drift(scheme, dt / (1 << k), base);
+  d.p1 = std::log2(d.e[0] / d.e[1]);
+  d.p2 = std::log2(d.e[1] / d.e[2]);
+  d.data = "relative drifts at dt, dt/2, dt/4 (dt = " + std::to_string(dt) + "): " + std::to_string(d.e[0]) + " " +
+           std::to_string(d.e[1]) + " " + std::to_string(d.e[2]);
+  return d;
+}
+
 TEST(DistributedEnergy, Ars222DriftFallsAsDtCubed) {
-  const double e1 = energy_drift(IntegratorScheme::kArs222, 2e-4, BaseCondition::kClamped);
-  const double e2 = energy_drift(IntegratorScheme::kArs222, 1e-4, BaseCondition::kClamped);
-  EXPECT_LT(e2, 1e-3);
-  EXPECT_NEAR(std::log2(e1 / e2), 3.0, 0.2);
+  const Drifts d = drifts(IntegratorScheme::kArs222, 2e-4, BaseCondition::kClamped);
+  EXPECT_LT(d.e[1], 1e-3) << d.data;
+  EXPECT_NEAR(d.p1, 3.0, 0.2) << d.data;
+  EXPECT_NEAR(d.p2, 3.0, 0.2) << d.data;
 }
 
 TEST(DistributedEnergy, Sbdf2DriftFallsAsDtCubedWithTheDerivedConstant) {
   const double dts[2] = {2e-4, 1e-4};
   double drift[2];
   for (int k = 0; k < 2; ++k) drift[k] = energy_drift(IntegratorScheme::kSbdf2, dts[k], BaseCondition::kClamped);
-  EXPECT_NEAR(std::log2(drift[0] / drift[1]), 3.0, 0.1);
+  const Drifts o = drifts(IntegratorScheme::kSbdf2, 2e-4, BaseCondition::kClamped);
+  EXPECT_NEAR(o.p1, 3.0, 0.1) << o.data;
+  EXPECT_NEAR(o.p2, 3.0, 0.1) << o.data;
   // omega_h^2 = (EI (2 - 2 cos(k ds)) / ds^2 - c) / I_rho for mode 2, N = 48 (b = 0)
   const ChannelParams cp;
   const double ds = 1.0 / 48, kk = 1.5 * std::numbers::pi;
@@ -58,10 +77,10 @@ TEST(DistributedEnergy, Sbdf2DriftFallsAsDtCubedWithTheDerivedConstant) {
 }
 
 TEST(DistributedEnergy, Rk4DriftFallsAsDtToTheFifth) {
-  const double e1 = energy_drift(IntegratorScheme::kRk4, 1e-4, BaseCondition::kNeumann);
-  const double e2 = energy_drift(IntegratorScheme::kRk4, 5e-5, BaseCondition::kNeumann);
-  EXPECT_LT(e2, 1e-6);
-  EXPECT_NEAR(std::log2(e1 / e2), 5.0, 0.3);
+  const Drifts d = drifts(IntegratorScheme::kRk4, 2e-4, BaseCondition::kNeumann);
+  EXPECT_LT(d.e[2], 1e-6) << d.data;
+  EXPECT_NEAR(d.p1, 5.0, 0.3) << d.data;
+  EXPECT_NEAR(d.p2, 5.0, 0.3) << d.data;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Statics of the distributed plant: exact circular arcs, the analytic solution with the C term, locking.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <numbers>
 
@@ -51,19 +53,25 @@ TEST(DistributedStatics, TipTorqueGivesUniformCurvatureAndTheExactCircularArc) {
   EXPECT_NEAR(r(m.n_nodes - 1, 2), z, 2e-4);
 }
 
-TEST(DistributedStatics, StaticSolverMatchesTheAnalyticSolutionWithTheCTerm) {
+TEST(DistributedStatics, StaticSolverMatchesTheAnalyticSolutionWithTheCTermAtSecondOrder) {
   // EI w'' + c (w - w_r) = 0, w(0) = w_r, EI w'(l) = tau  =>  w - w_r = tau sin(k s) / (EI k cos(k l)), k^2 = c/EI
-  for (int N : {96, 192}) {
-    const PlantSpec p = arm(0.085, N);
+  const int Ns[3] = {48, 96, 192};
+  double err[3];
+  for (int j = 0; j < 3; ++j) {
+    const PlantSpec p = arm(0.085, Ns[j]);
     const DistributedModel m = compile_distributed(p, IntegratorSpec{}, {{}});
     std::array<Eigen::VectorXd, 2> w{Eigen::VectorXd::Constant(m.n_nodes, kPi2), Eigen::VectorXd::Constant(m.n_nodes, kPi2)};
     const double tau = -0.35, k = std::sqrt(0.085 / 0.1);
     ASSERT_TRUE(solve_static(m, 0, {tau, 0.0}, w).ok);
-    double err = 0.0;
+    err[j] = 0.0;
     for (int i = 0; i < m.n_nodes; ++i)
-      err = std::max(err, std::abs(w[0](i) - kPi2 - tau * std::sin(k * m.s(i)) / (0.1 * k * std::cos(k))));
-    EXPECT_LT(err, N == 96 ? 1e-4 : 2.5e-5) << N;  // second order: 4x smaller at 2N
+      err[j] = std::max(err[j], std::abs(w[0](i) - kPi2 - tau * std::sin(k * m.s(i)) / (0.1 * k * std::cos(k))));
   }
+  const std::string data = "max errors at N = 48, 96, 192: " + std::to_string(err[0]) + " " + std::to_string(err[1]) +
+                           " " + std::to_string(err[2]) + " rad";
+  EXPECT_LT(err[1], 1e-4) << data;  // accuracy at the default grid
+  EXPECT_NEAR(std::log2(err[0] / err[1]), 2.0, 0.15) << data;  // observed order over the refinement sequence
+  EXPECT_NEAR(std::log2(err[1] / err[2]), 2.0, 0.15) << data;
 }
 
 TEST(DistributedLocking, LockedSegmentHoldsAndTheFreeSegmentMatchesTheAnalyticStatics) {

@@ -48,7 +48,8 @@
 /// step. A step without history is one ARS222 step (second order, one-step), which then fills the history.
 /// So a sampled controller that issues a new command every step makes every step an ARS222 step.
 /// Both IMEX schemes return the end-of-step torque from the last stage's Sherman-Morrison scalar (no extra
-/// pass) unless a rigid locked suffix moved after the stage.
+/// pass); with a rigid locked suffix its feedback is folded into the last free node (`SuffixFeedback`), so the
+/// stage's torque is the law at the end-of-step state, suffix included (the recorded torque is the applied one).
 ///
 /// `IntegratorScheme::kRk4` is classical explicit RK4 for cross-checks (stable only for small dt).
 
@@ -129,13 +130,27 @@ struct BoundaryTorque {
 };
 
 /// Outcome of one step (numerical failure is a value, never an exception).
-enum class PlantStatus { kOk, kNonFinite, kDiverged };
+/// kSingularFeedback: the linear feedback law makes an implicit stage singular, 1 - c . u of the Sherman-Morrison
+/// correction vanishes relative to its terms (|1 - c.u| <= 1e-10 (1 + |c.u|)): the law's gain on the tip is
+/// such that the stage has no unique solution; reduce the gains or integrator.dt.
+enum class PlantStatus { kOk, kNonFinite, kDiverged, kSingularFeedback };
 
 /// The Sherman-Morrison data of the linear feedback for one implicit stage coefficient g on the active
 /// layout: c = g a + b restricted to the free nodes (the torque's row), and c . u.
 struct FeedbackCache {
   std::array<Eigen::VectorXd, 2> c;  ///< (n_nodes, the first n_free entries used)
   std::array<double, 2> cu{0.0, 0.0};
+};
+
+/// The feedback of a rigid locked suffix folded into its last free node L (spec §3.3): the suffix nodes follow
+/// w_i = w_L + (lock_ref_i - lock_ref_L), v_i = v_L, so the law
+///   a . w + b . v = a_{<=L} . w_{<=L} + a_sum w_L + a_const + b_{<=L} . v_{<=L} + b_sum v_L
+/// with a_sum = sum_{i>L} a_i, b_sum = sum_{i>L} b_i, a_const = sum_{i>L} a_i (lock_ref_i - lock_ref_L). Every
+/// scheme (implicit stages and RK4 right-hand side) applies this same law; zero without a suffix.
+struct SuffixFeedback {
+  bool active = false;               ///< a rigid locked suffix carries feedback
+  int last_free = 0;                 ///< L
+  std::array<double, 2> a_sum{0.0, 0.0}, b_sum{0.0, 0.0}, a_const{0.0, 0.0};
 };
 
 /// Everything that changes. Preallocated by make_distributed_data(); step does not allocate.
@@ -149,6 +164,7 @@ struct DistributedData {
   // feedback for the active layout: the law (set_feedback) and its caches per stage coefficient
   std::array<const Eigen::VectorXd*, 2> fb_a{nullptr, nullptr}, fb_b{nullptr, nullptr};
   FeedbackCache fb_ars, fb_bdf;
+  SuffixFeedback fb_suffix;              ///< the locked suffix's share of the law (set_feedback)
   // SBDF2 history (restart rule in the file comment): y_{n-1} = (w_prev, v_prev) on the free nodes and
   // h_prev = h(w_{n-1}); valid only while `history` is true
   std::array<Eigen::VectorXd, 2> w_prev, v_prev, h_prev;
@@ -160,9 +176,16 @@ struct DistributedData {
   std::array<Eigen::VectorXd, 2> h;      ///< gravity term h at the nodes (n_nodes), N
 };
 
-/// Compiles the plant for the given lock patterns (one layout per entry). Throws InputError if the
-/// spec is invalid and std::runtime_error if a stage matrix is singular (a numerical impossibility for
-/// valid input, reported loudly).
+/// Compiles the plant for the given lock patterns (one layout per entry). Validates its inputs first and throws
+/// InputError listing every problem as `field = value: rule`: plant.length > 0, plant.nodes in [2, 100000],
+/// EI > 0, I_rho > 0, b >= 0, c >= 0 per channel, c_sign = +-1, plant.segments strictly increasing and ending at
+/// plant.length, integrator.dt > 0, each lock pattern a valid prefix/suffix/all set of 1-based segment indices.
+/// A segment end s_k must lie on a grid node (s_k N / l an integer, to 1e-9): an off-grid end is an input error
+/// naming the two nearest grid points and a plant.nodes that fits (nothing is moved silently).
+/// A singular (or nearly singular: a Thomas pivot below 1e-12 of its row's terms) implicit stage matrix, which
+/// happens when the C term c / I_rho outweighs the stage's damping at a large dt, is an InputError on
+/// integrator.dt naming the channel and layout: the inputs have no implicit step, so no run starts (CLI exit 2).
+/// Throws std::invalid_argument only for what validation cannot express (none today).
 DistributedModel compile_distributed(const PlantSpec& plant, const IntegratorSpec& integ,
                                      const std::vector<std::vector<int>>& lock_patterns);
 
@@ -195,7 +218,7 @@ double energy(const DistributedModel& m, const DistributedData& d, const Channel
 /// The initial shape of the spec sampled at the nodes (channel 0: theta, 1: q).
 std::array<Eigen::VectorXd, 2> initial_shape(const DistributedModel& m);
 
-/// Human-readable status name ("ok", "non_finite", "diverged").
+/// Human-readable status name ("ok", "non_finite", "diverged", "singular_feedback").
 const char* to_string(PlantStatus s);
 
 }  // namespace tentacle
