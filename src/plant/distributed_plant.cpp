@@ -22,12 +22,14 @@ int segment_end_node(const PlantSpec& p, int k) {  // node index of s_k (k = 0..
 }
 
 // the Thomas recurrence of Tridiagonal::factor, checked with a relative tolerance: false when a pivot
-// d_i - l_i c'_{i-1} vanishes against its terms (the stage matrix is singular to working precision)
-bool pivots_regular(const Eigen::VectorXd& lo, const Eigen::VectorXd& di, const Eigen::VectorXd& up) {
+// d_i - l_i c'_{i-1} vanishes against its terms (scale_i: the magnitude of the terms that make up d_i), i.e. the
+// stage matrix is singular to working precision
+bool pivots_regular(const Eigen::VectorXd& lo, const Eigen::VectorXd& di, const Eigen::VectorXd& up,
+                    const Eigen::VectorXd& scale) {
   double c_prev = 0.0;
   for (Eigen::Index i = 0; i < di.size(); ++i) {
     const double t = i > 0 ? lo(i) * c_prev : 0.0, pivot = di(i) - t;
-    if (!std::isfinite(pivot) || std::abs(pivot) <= 1e-12 * (std::abs(di(i)) + std::abs(t))) return false;
+    if (!std::isfinite(pivot) || std::abs(pivot) <= 1e-12 * (scale(i) + std::abs(t))) return false;
     c_prev = (i + 1 < di.size() ? up(i) : 0.0) / pivot;
   }
   return true;
@@ -39,7 +41,8 @@ bool build_stage(const ChannelOperator& op, double g, ImplicitStage& st) {
   st.g = g;
   const Eigen::VectorXd lo = -g * g * op.a_lower, up = -g * g * op.a_upper;
   const Eigen::VectorXd di = Eigen::VectorXd::Constant(n, 1.0 + g * op.beta) - g * g * op.a_diag;
-  if (!pivots_regular(lo, di, up) || !st.matrix.factor(lo, di, up)) return false;
+  const Eigen::VectorXd scale = Eigen::VectorXd::Constant(n, 1.0 + g * op.beta) + g * g * op.a_diag.cwiseAbs();
+  if (!pivots_regular(lo, di, up, scale) || !st.matrix.factor(lo, di, up)) return false;
   st.u = Eigen::VectorXd::Zero(n);
   st.u(n - 1) = g * op.tip_gain;
   st.matrix.solve_in_place(st.u);
@@ -149,10 +152,9 @@ Diagnostics validate_distributed(const PlantSpec& p, const IntegratorSpec& integ
       for (int k = 0; k < K; ++k) {
         const double r = seg[k] * p.nodes / p.length;
         if (std::abs(r - std::round(r)) <= 1e-9) continue;
-        const double ds = p.length / p.nodes;
         d.add("plant.segments[" + std::to_string(k) + "]", format_number(seg[k]),
               "must lie on a grid node of plant.nodes = " + std::to_string(p.nodes) + " (nearest: s = " +
-                  format_number(std::floor(r) * ds) + " and s = " + format_number(std::ceil(r) * ds) + "); " +
+                  format_number(std::floor(r) * p.length / p.nodes) + " and s = " + format_number(std::ceil(r) * p.length / p.nodes) + "); " +
                   (suggest > 0 ? "plant.nodes = " + std::to_string(suggest) + " puts every segment end on a node"
                                : std::string("no plant.nodes up to 100000 puts every segment end on a node")));
       }

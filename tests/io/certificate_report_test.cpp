@@ -5,6 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
 namespace tentacle {
 namespace {
 
@@ -33,6 +38,34 @@ TEST(CertificateReport, ExitStatusFollowsTheCorrectedConditionsOnly) {
   EXPECT_EQ(check_gains_exit_status(check_gains(none)), 0);
 }
 
+// The numbers the text report prints, solved here from the formulas of gain_certificate.hpp (Theorem 1, w =
+// 0.12012 m, I_rho = 1e-3, EI = 0.1, b = 0.06, c = 0.085, k1 = 20, k2 = 8, M = 10), not copied from a run.
+TEST(CertificateReport, PrintedNumbersMatchAnIndependentSolve) {
+  const double I = 1e-3, EI = 0.1, b = 0.06, c = 0.085, k1 = 20, k2 = 8, M = 10, w = 0.12012;
+  const double Lambda = std::numbers::pi * std::numbers::pi / (w * w), S = EI * Lambda - c;
+  // reduced model I s^2 + (b + k2) s + (S + k1) = 0
+  const double disc = std::sqrt((b + k2) * (b + k2) - 4 * I * (S + k1));
+  const double slow = (-(b + k2) + disc) / (2 * I), fast = (-(b + k2) - disc) / (2 * I);
+  // (A2.2) 4 I S - alpha^2 > 0: the printed window's upper edge sqrt(4 I S)
+  const double a_hi = std::sqrt(4 * I * S);
+  // (C2) at the grid's first alpha = 1e-4: margin b + k2 - alpha I - M, fix k2 > M - b + alpha I
+  const double a0 = 1e-4, margin = b + k2 - a0 * I - M, need = M - b + a0 * I;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%.4g, %.4g 1/s", slow, fast);
+  const std::string poles = buf;
+  std::snprintf(buf, sizeof buf, "%.4g)", a_hi);
+  const std::string window = buf;
+  std::snprintf(buf, sizeof buf, "binding (C2) at alpha = 0.0001: margin %.3g", margin);
+  const std::string binding = buf;
+  std::snprintf(buf, sizeof buf, "needs k2 > M - b + alpha I_rho = %.3g", need);
+  const std::string fix = buf;
+  const std::string t = certificate_to_text(check_gains(sequence1(8), 0.1));
+  for (const std::string& want : {poles, window, binding, fix})
+    EXPECT_NE(t.find(want), std::string::npos) << "missing: " << want << "\n" << t;
+}
+
+// Formatting test: the layout of the text report (its strings were taken from the report itself; the numbers in
+// them are checked independently by PrintedNumbersMatchAnIndependentSolve).
 TEST(CertificateReport, TextNamesTheVerdictTheBindingInequalityAndTheFix) {
   const std::string t = certificate_to_text(check_gains(sequence1(8), 0.1));
   for (const char* want : {"phase 0 \"sequence1\"   Theorem 1   channel theta",
@@ -64,6 +97,7 @@ TEST(CertificateReport, TextNamesTheVerdictTheBindingInequalityAndTheFix) {
   }
 }
 
+// Formatting test: the JSON keys and the values of the report (the numbers are those of the text report).
 TEST(CertificateReport, JsonCarriesEveryNumberOfTheReport) {
   const CheckGainsResult r = check_gains(sequence1(8), 0.1);
   const nlohmann::json j = nlohmann::json::parse(certificate_to_json(r));

@@ -47,12 +47,12 @@ void make_law(const DistributedModel& m, Eigen::VectorXd& a, Eigen::VectorXd& b)
   }
 }
 
-struct Run {
+struct RunResult {
   std::array<Eigen::VectorXd, 2> w;
   double max_tau_mismatch = 0.0;  // max over steps of |d.tau - law(w, v)| / (1 + |law|)
 };
 
-Run simulate(const Case& c, IntegratorScheme scheme, double dt, double T) {
+RunResult simulate(const Case& c, IntegratorScheme scheme, double dt, double T) {
   const PlantSpec p = arm(c.dimension);
   IntegratorSpec integ;
   integ.scheme = scheme;
@@ -70,7 +70,7 @@ Run simulate(const Case& c, IntegratorScheme scheme, double dt, double T) {
     u.b = {&b, c.dimension == 3 ? &b : nullptr};
     set_feedback(m, d, u.a, u.b);
   }
-  Run r;
+  RunResult r;
   const long steps = std::lround(T / dt);
   for (long k = 0; k < steps; ++k) {
     EXPECT_EQ(step_distributed(m, d, u), PlantStatus::kOk) << c.name << " step " << k;
@@ -84,7 +84,7 @@ Run simulate(const Case& c, IntegratorScheme scheme, double dt, double T) {
   return r;
 }
 
-double max_diff(const Run& x, const Run& y, int nc) {
+double max_diff(const RunResult& x, const RunResult& y, int nc) {
   double e = 0.0;
   for (int ch = 0; ch < nc; ++ch) e = std::max(e, (x.w[ch] - y.w[ch]).cwiseAbs().maxCoeff());
   return e;
@@ -96,14 +96,14 @@ TEST_P(LockLayouts, ImexAgreesWithConvergedRk4AtSecondOrderAndRecordsTheAppliedT
   const Case& c = GetParam();
   const int nc = c.dimension == 3 ? 2 : 1;
   const double T = 0.05;
-  const Run ref = simulate(c, IntegratorScheme::kRk4, 1e-6, T);
+  const RunResult ref = simulate(c, IntegratorScheme::kRk4, 1e-6, T);
   EXPECT_LT(ref.max_tau_mismatch, 1e-12) << "rk4";
   for (IntegratorScheme s : {IntegratorScheme::kArs222, IntegratorScheme::kSbdf2}) {
     const char* sn = s == IntegratorScheme::kArs222 ? "ars222" : "sbdf2";
     const double dts[3] = {2e-4, 1e-4, 5e-5};
     double e[3];
     for (int k = 0; k < 3; ++k) {
-      const Run r = simulate(c, s, dts[k], T);
+      const RunResult r = simulate(c, s, dts[k], T);
       e[k] = max_diff(r, ref, nc);
       EXPECT_LT(r.max_tau_mismatch, 1e-12) << sn << " dt " << dts[k];
     }
