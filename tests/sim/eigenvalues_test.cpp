@@ -98,7 +98,7 @@ Eigen::MatrixXd library_step_jacobian(const std::string& file, std::vector<std::
   const PlantLayout& lay = m.plant.layouts[m.phases[0].layout];
   const int f = lay.first_free, n = lay.n_free();
   const auto W0 = d.plant.w, V0 = d.plant.v;
-  const double eps = 1e-2;
+  const double eps = 1.0;  // the loop is affine: a large step keeps the rounding of the difference small
   const auto one_step = [&](int j) {
     d.plant.w = W0;
     d.plant.v = V0;
@@ -120,10 +120,19 @@ Eigen::MatrixXd library_step_jacobian(const std::string& file, std::vector<std::
 
 // the library's closed-loop matrix: Richardson extrapolation of (Phi - I) / dt in dt (error O(dt^2 |lambda|^3))
 std::vector<double> library_real_parts(const std::string& file, const std::vector<std::string>& ov, int ch) {
-  const double dt = std::ldexp(1.0, -32);  // 2.3e-10 s: |lambda dt| <= 1e-2 for the stiffest mode of Problem B
+  const double dt = std::ldexp(1.0, -30);  // 9.3e-10 s: |lambda dt| <= 0.035 for the stiffest mode of Problem B
   const Eigen::MatrixXd J1 = library_step_jacobian(file, ov, ch, dt);
   const Eigen::MatrixXd J2 = library_step_jacobian(file, ov, ch, dt / 2);
   return sorted_real_parts(2.0 * J2 - J1);
+}
+
+// The fastest Theorem 1 mode is set by the network's weight on the tip node. The oracle takes it by the trapezoid
+// rule, ds/2 chi(l) = ds/2; the library integrates chi against the tip node's hat function exactly,
+// int_0^ds cos(pi x / w) (1 - x / ds) dx = ds/2 (1 - (pi ds / w)^2 / 12 + ...): both second order, and the fastest
+// eigenvalues differ by this ratio (0.6 % at N = 96).
+double tip_weight_ratio(const Arm& a, double w) {
+  const double x = kPi / (a.N * w);
+  return 1.0 - x * x / 12.0;
 }
 
 void report(const char* what, const std::vector<double>& lib, const std::vector<double>& oracle) {
@@ -143,10 +152,10 @@ TEST(ClosedLoopEigenvalues, Sequence1) {
   const auto lib = library_real_parts("scenarios/paper/seq1.yaml", {}, 0);
   report("Sequence 1", lib, re);
   ASSERT_EQ(lib.size(), re.size());
-  EXPECT_NEAR(lib.back() / re.back(), 1.0, 5e-3);
-  EXPECT_NEAR(lib.front() / re.front(), 1.0, 5e-3);
+  EXPECT_NEAR(lib.back() / re.back(), 1.0, 5e-4);
+  EXPECT_NEAR(lib.front() / re.front(), tip_weight_ratio(a, 0.12012), 5e-4);
   EXPECT_NEAR(lib.back() / -2.51, 1.0, 0.02);
-  EXPECT_NEAR(lib.front() / -8049, 1.0, 0.02);
+  EXPECT_NEAR(lib.front() / -8000, 1.0, 1e-3);  // the library's figure (the trapezoid oracle: -8049)
 }
 
 TEST(ClosedLoopEigenvalues, Sequence2OnTheActiveSegment) {
@@ -161,8 +170,8 @@ TEST(ClosedLoopEigenvalues, Sequence2OnTheActiveSegment) {
   const auto lib = library_real_parts("scenarios/paper/seq1.yaml", {"phases[0].locked=[1]"}, 0);
   report("Sequence 2 (segment 1 locked)", lib, re);
   ASSERT_EQ(lib.size(), re.size());
-  EXPECT_NEAR(lib.back() / re.back(), 1.0, 5e-3);
-  EXPECT_NEAR(lib.front() / re.front(), 1.0, 5e-3);
+  EXPECT_NEAR(lib.back() / re.back(), 1.0, 5e-4);
+  EXPECT_NEAR(lib.front() / re.front(), tip_weight_ratio(a, 0.12012), 5e-4);
   EXPECT_NEAR(lib.back() / -3.00, 1.0, 0.02);
 }
 

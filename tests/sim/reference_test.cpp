@@ -172,5 +172,34 @@ TEST(PaperLiteralScenarios, StopAsNumericalFailuresAndSaySo) {
   }
 }
 
+// Issue 7, §1: Sequence 1 with segment 2 locked under the continuous law. The rigid suffix follows its last free
+// node, so its sensors' feedback (a w and b v) acts there in every scheme: ARS222 and SBDF2 at dt = 2e-5 agree with
+// RK4 converged at dt = 1e-6 (before the fold: theta(l) = -0.234 against +0.724), and the recorded torque is the
+// law on the readings. The network reads the free interval [0, 0.5] (sensing_domain.hpp).
+TEST(DistalLock, Sequence1WithSegment2LockedAgreesWithConvergedRk4) {
+  const auto final_tip = [](const std::string& scheme, const std::string& dt, double* mismatch) {
+    const Model m = compile(testing::load_repo_scenario(
+        "scenarios/paper/seq1.yaml", {"phases[0].locked=[2]", "integrator.scheme=" + scheme, "integrator.dt=" + dt,
+                                      "phases[0].duration=0.1", "output.snapshots=[]", "output.sample_every=0.1"}));
+    EXPECT_DOUBLE_EQ(m.phases[0].network.domain_end, 0.5);
+    Data d = make_data(m);
+    *mismatch = 0.0;
+    testing::run_all(m, d, [&](const Data& x) {
+      const LinearLaw& L = x.law;
+      const double law = L.offset[0] + L.dy[0].dot(x.exact.y[0]) + L.dy_rate[0].dot(x.exact.y_rate[0]);
+      *mismatch = std::max(*mismatch, std::abs(applied_torque(m, x)[0] - law));
+    });
+    EXPECT_EQ(d.status, RunStatus::kFinished) << d.message;
+    return d.plant.w[0](96);
+  };
+  double mis_ref = 0.0, mis_ars = 0.0, mis_bdf = 0.0;
+  const double ref = final_tip("rk4", "1e-6", &mis_ref);
+  const double ars = final_tip("ars222", "2e-5", &mis_ars);
+  const double bdf = final_tip("sbdf2", "2e-5", &mis_bdf);
+  EXPECT_NEAR(ars, ref, 1e-5);
+  EXPECT_NEAR(bdf, ref, 5e-5);  // SBDF2's error constant is about 8x ARS222's
+  for (double mis : {mis_ref, mis_ars, mis_bdf}) EXPECT_LT(mis, 1e-12);
+}
+
 }  // namespace
 }  // namespace tentacle
