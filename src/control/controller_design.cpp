@@ -24,6 +24,7 @@ double interp(const std::vector<double>& xs, const std::vector<double>& ys, doub
 }
 
 double active_start(const DistributedModel& m, const PlantLayout& lay) {
+  if (lay.all_locked) return m.spec.length;  // no free interval (first_free names no node)
   return lay.neumann_left ? 0.0 : m.s(lay.first_free - 1);
 }
 
@@ -33,7 +34,8 @@ std::array<Eigen::VectorXd, 2> literal_target(const DistributedModel& m, int lay
                                               const std::array<Eigen::VectorXd, 2>& w_now) {
   const PlantLayout& lay = m.layouts.at(layout);
   const double l = m.spec.length, sa = active_start(m, lay);
-  const int a_node = lay.neumann_left ? 0 : lay.first_free - 1;
+  // all locked: first_free = 0 names no node (the target is the current shape, nothing moves)
+  const int a_node = lay.all_locked ? m.n_nodes : (lay.neumann_left ? 0 : lay.first_free - 1);
   std::array<Eigen::VectorXd, 2> lit = w_now;
   for (int ch = 0; ch < m.n_channels; ++ch) {
     for (int i = a_node; i < m.n_nodes; ++i) {
@@ -84,7 +86,8 @@ Theorem1Design design_theorem1(const DistributedModel& m, int layout, const Angl
     throw std::invalid_argument("design_theorem1: the network has " + std::to_string(net.wsv.size()) +
                                 " weights, expected one per design node (" + std::to_string(m.n_nodes) + ")");
   if (!(net.chi_bar > 0) || !std::isfinite(net.G)) {
-    d.message = "no sensor weight reaches the tip s = l (chi(l) = 0): law (4.2) is undefined";
+    d.message = "no sensor weight reaches s_b = " + format_number(net.domain_end) +
+                ", the end of the free interval where the tip couple acts (chi(s_b) = 0): law (4.2) is undefined";
     return d;
   }
   for (int ch = 0; ch < m.n_channels; ++ch) {

@@ -25,6 +25,8 @@ std::string list_of(const std::vector<int>& v) {
   return s + "]";
 }
 
+const char* name_of(ControllerKind k) { return k == ControllerKind::kTheorem1 ? "theorem1" : "theorem2"; }
+
 }  // namespace
 
 SensingDomain sensing_domain(const PlantSpec& plant, const std::vector<int>& locked, NetworkDomain domain) {
@@ -51,9 +53,14 @@ void check_phase_sensing(Diagnostics& d, const ScenarioSpec& spec, const PhaseSp
   const ControllerSpec& c = phase.controller;
   if (c.kind == ControllerKind::kNone || phase.locked.empty()) return;
   const SensingDomain dom = sensing_domain(spec.plant, phase.locked, c.network);
-  if (dom.all_locked) return;  // nothing moves: the law has nothing to act on (not a sensing problem)
   const std::vector<double>& seg = spec.plant.segments;
   const std::string lk = "locked = " + list_of(phase.locked);
+  if (dom.all_locked) {
+    d.add(prefix + ".kind", name_of(c.kind),
+          "every segment is locked (" + lk + "): nothing moves and every sensor lies on a locked segment, so the law "
+          "has no feedback; use controller.kind = none for this phase");
+    return;
+  }
   if (c.kind == ControllerKind::kTheorem1) {
     const AngleNetworkSpec& a = spec.sensors.angle_network;
     if (!a.enabled || !(a.width > 0) || a.positions.empty()) return;  // the network's own rules report these

@@ -194,8 +194,10 @@ TEST_P(Conformance, EndsAsDocumentedWithTheAppliedTorqueNoAllocationAndDetermini
     EXPECT_THROW((void)compile(spec), InputError);
     RecordProperty("outcome", "rejected: " + diags.to_string());
     // the rejections this suite expects: the chain has no continuous law; a Theorem 2 tip sensor on a locked tip
+    // (sensor on the locked tip); a controlled phase with every segment locked
     const bool expected = (c.kind == Kind::kChain && c.ctrl != Ctrl::kNone && c.timing == ControlTiming::kContinuous) ||
-                          (c.ctrl == Ctrl::kTheorem2 && c.lock == Lock::kDistal);
+                          (c.ctrl == Ctrl::kTheorem2 && c.lock == Lock::kDistal) ||
+                          (c.ctrl != Ctrl::kNone && c.lock == Lock::kAll);
     EXPECT_TRUE(expected) << "unexpected rejection:\n" << diags.to_string();
     return;
   }

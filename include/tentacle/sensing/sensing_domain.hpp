@@ -35,7 +35,8 @@ SensingDomain sensing_domain(const PlantSpec& plant, const std::vector<int>& loc
 /// The input rule of a controlled phase (spec §4.1): the sensors its law reads must see the free interval.
 /// Theorem 1: some angle-network weight must reach s_b (chi(s_b) != 0), otherwise every sensor of the law sits on
 /// locked segments (or away from s_b) and law (4.2) is undefined. Theorem 2: the tip curvature sensor (or the
-/// thick film of controller.film_segment) must not lie on a locked segment. Problems are added to d under
+/// thick film of controller.film_segment) must not lie on a locked segment. A controlled phase with every segment
+/// locked is an error too (nothing moves, no sensor sees a moving part). Problems are added to d under
 /// `prefix` (e.g. "phases[0].controller"), naming the sensors and the segments that hold them. Call only with a
 /// valid lock pattern and valid segments.
 void check_phase_sensing(Diagnostics& d, const ScenarioSpec& spec, const PhaseSpec& phase, const std::string& prefix);
