@@ -18,8 +18,10 @@ std::optional<ScenarioSpec> load_valid_scenario(const std::string& path, const s
   if (!diags.ok()) {
     std::cerr << "invalid scenario" << (path.empty() ? std::string(" (embedded default)") : " " + path) << ":\n";
     for (const auto& d : diags.items()) std::cerr << "  " << d.to_string() << "\n";
+    std::cerr << diags.warnings_to_string();
     return std::nullopt;
   }
+  std::cerr << diags.warnings_to_string();  // warnings: printed, the scenario stays valid (exit 0)
   return spec;
 }
 

@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
       opts.progress = !quiet;
       const RunOutcome r = run_to_directory(*spec, opts, std::cerr);
       if (!quiet)
+        for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+      if (!quiet)
         std::cerr << "tentacle: " << spec->name << ": " << to_string(r.status) << " (" << r.message << "), t = "
                   << r.t_end << " s, " << r.steps << " steps, " << r.wall_seconds << " s wall; wrote " << out_dir
                   << "/\n";

@@ -14,13 +14,24 @@ void Diagnostics::add(std::string field, std::string value, std::string rule) {
   items_.push_back({std::move(field), std::move(value), std::move(rule)});
 }
 
+void Diagnostics::add_warning(std::string field, std::string value, std::string rule) {
+  warnings_.push_back({std::move(field), std::move(value), std::move(rule)});
+}
+
 void Diagnostics::append(const Diagnostics& other) {
   items_.insert(items_.end(), other.items_.begin(), other.items_.end());
+  warnings_.insert(warnings_.end(), other.warnings_.begin(), other.warnings_.end());
 }
 
 std::string Diagnostics::to_string() const {
   std::string out;
   for (const auto& d : items_) out += d.to_string() + "\n";
+  return out;
+}
+
+std::string Diagnostics::warnings_to_string() const {
+  std::string out;
+  for (const auto& d : warnings_) out += "warning: " + d.to_string() + "\n";
   return out;
 }
 

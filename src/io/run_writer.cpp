@@ -1,5 +1,6 @@
 #include "tentacle/io/run_writer.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,39 +8,68 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
+#include <string_view>
 
 #include "tentacle/io/scenario_yaml.hpp"
 #include "tentacle/scenario/enum_names.hpp"
 #include "tentacle/sim/monitor.hpp"
+#include "tentacle/sim/run.hpp"
 
 namespace tentacle {
 
 namespace {
 
 using json = nlohmann::json;
+namespace fs = std::filesystem;
 
-// a FILE* with a large buffer, closed on scope exit
-class CsvFile {
+// The one place where the run directory meets the file system: open a file, write buffers to it, close it.
+// A FILE* with a large buffer; close() reports a failed write as OutputError (the destructor closes silently).
+class OutputFile {
  public:
-  explicit CsvFile(const std::filesystem::path& p) : f_(std::fopen(p.string().c_str(), "wb")) {
+  explicit OutputFile(const fs::path& p) : path_(p), f_(std::fopen(p.string().c_str(), "wb")) {
     if (f_ == nullptr) throw OutputError("cannot write " + p.string());
     std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
   }
-  ~CsvFile() {
+  ~OutputFile() {
     if (f_ != nullptr) std::fclose(f_);
   }
-  CsvFile(const CsvFile&) = delete;
-  CsvFile& operator=(const CsvFile&) = delete;
-  void write(const fmt::memory_buffer& b) { std::fwrite(b.data(), 1, b.size(), f_); }
-  void flush() { std::fflush(f_); }
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  void write(std::string_view b) {
+    if (f_ != nullptr && std::fwrite(b.data(), 1, b.size(), f_) != b.size()) failed_ = true;
+  }
+  void write(const fmt::memory_buffer& b) { write(std::string_view(b.data(), b.size())); }
+  void flush() {
+    if (f_ != nullptr && std::fflush(f_) != 0) failed_ = true;
+  }
+  void close() {
+    if (f_ == nullptr) return;
+    const bool bad = std::ferror(f_) != 0;
+    const int rc = std::fclose(f_);
+    f_ = nullptr;
+    if (failed_ || bad || rc != 0) throw OutputError("cannot write " + path_.string());
+  }
 
  private:
+  fs::path path_;
   std::FILE* f_;
+  bool failed_ = false;
 };
+
+void write_file(const fs::path& p, std::string_view text) {
+  OutputFile f(p);
+  f.write(text);
+  f.close();
+}
+
+// shortest round-trip form (fmt's "{}", the same bytes), format string compiled
+inline void put_number(fmt::memory_buffer& buf, double x) { fmt::format_to(std::back_inserter(buf), FMT_COMPILE("{}"), x); }
+// the same into a char array with room for it (a double takes at most 24 characters)
+inline char* put_number(char* p, double x) { return fmt::format_to(p, FMT_COMPILE("{}"), x); }
+constexpr std::size_t kMaxNumberChars = 32;
 
 json channels_json(const Channels& c, int n) {
   json j = json::array();
@@ -81,133 +111,113 @@ json phase_json(const Model& m, const PhaseModel& ph, const PhaseDesign* des) {
 
 }  // namespace
 
-RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log) {
-  namespace fs = std::filesystem;
-  const auto wall0 = std::chrono::steady_clock::now();
-  const Model model = compile(spec);  // throws InputError
-  const fs::path dir(opts.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw OutputError("cannot create output directory " + dir.string() + ": " + ec.message());
-  {
-    std::ofstream y(dir / "resolved.yaml", std::ios::binary);
-    if (!y) throw OutputError("cannot write " + (dir / "resolved.yaml").string());
-    y << to_yaml(spec);
-  }
-  Data data = make_data(model);
-  Monitor monitor(model);
-  CsvFile ts(dir / "timeseries.csv"), shapes(dir / "shapes.csv");
+struct RunDirectoryWriter::Impl {
+  Impl(const ScenarioSpec& s, fs::path d, std::chrono::steady_clock::time_point t0)
+      : spec(s), dir(std::move(d)), started(t0) {}
+  const ScenarioSpec& spec;
+  fs::path dir;
+  std::chrono::steady_clock::time_point started;
+  std::unique_ptr<Monitor> monitor;
+  std::unique_ptr<OutputFile> ts, shapes;
   fmt::memory_buffer buf;
-  // headers
-  for (std::size_t i = 0; i < monitor.names().size(); ++i)
-    fmt::format_to(std::back_inserter(buf), "{}{}", i ? "," : "", monitor.names()[i]);
-  buf.push_back('\n');
-  ts.write(buf);
-  buf.clear();
-  fmt::format_to(std::back_inserter(buf), "t,s,theta,q,x,y,z,kappa_theta,kappa_q\n");
-  shapes.write(buf);
-
-  // sampling and snapshot step indices
-  const double dt = spec.integrator.dt;
-  const long long every = spec.output.sample_every > 0 ? std::max(1LL, std::llround(spec.output.sample_every / dt)) : 1;
+  std::vector<char> line;  // one timeseries row
+  long long every = 1;
   std::vector<long long> snap_steps;
-  for (double t : spec.output.snapshots) snap_steps.push_back(std::llround(t / dt));
-  if (spec.output.snapshot_every > 0) {
-    const long long k = std::max(1LL, std::llround(spec.output.snapshot_every / dt));
-    for (long long s = 0; s <= model.total_steps; s += k) snap_steps.push_back(s);
-  }
-  std::sort(snap_steps.begin(), snap_steps.end());
-  snap_steps.erase(std::unique(snap_steps.begin(), snap_steps.end()), snap_steps.end());
   std::size_t next_snap = 0;
-
   std::vector<double> row, last_row;
   std::vector<char> present, last_present;
   Eigen::Matrix<double, Eigen::Dynamic, 8> shape;
-  // per-phase performance (summary.json "performance"): the controller's error (theta channel) and |tau_theta|
-  const auto column = [&](const std::string& name) {
-    const auto& n = monitor.names();
-    const auto it = std::find(n.begin(), n.end(), name);
-    return it == n.end() ? -1 : static_cast<int>(it - n.begin());
-  };
-  const int c_wsv = column("wsv_err_theta"), c_kap = column("kappa_err_theta"), c_tau = column("tau_theta");
-  const int c_sing = column("singular");
-  long long singular_rows = 0;
-  double singular_first = -1.0;
-  struct PhasePerf {
-    std::vector<std::pair<double, double>> err;  // (t, error)
-    double peak_tau = 0.0;
-  };
-  std::vector<PhasePerf> perf(model.phases.size());
-  auto record = [&](long long k) {
+
+  void record(const Model& model, const Data& data, long long k) {
     if (k % every == 0 || k == model.total_steps) {
-      monitor.evaluate(model, data, row, present);
-      last_row = row;
+      monitor->evaluate(model, data, row, present);
+      last_row = row;  // same sizes after the first row: no allocation
       last_present = present;
-      if (c_sing >= 0 && row[static_cast<std::size_t>(c_sing)] != 0.0) {
-        if (singular_rows++ == 0) singular_first = data.t;
+      if (ts) {
+        line.resize(row.size() * (kMaxNumberChars + 1) + 1);  // sized once
+        char* p = line.data();
+        for (std::size_t i = 0; i < row.size(); ++i) {
+          if (i) *p++ = ',';
+          if (present[i]) p = put_number(p, row[i] + 0.0);  // + 0.0: no "-0"
+        }
+        *p++ = '\n';
+        ts->write(std::string_view(line.data(), static_cast<std::size_t>(p - line.data())));
       }
-      PhasePerf& pp = perf[static_cast<std::size_t>(std::max(data.phase, 0))];
-      pp.peak_tau = std::max(pp.peak_tau, std::abs(row[static_cast<std::size_t>(c_tau)]));
-      for (int c : {c_wsv, c_kap})
-        if (c >= 0 && present[static_cast<std::size_t>(c)]) pp.err.emplace_back(data.t, row[static_cast<std::size_t>(c)]);
-      buf.clear();
-      for (std::size_t i = 0; i < row.size(); ++i) {
-        if (i) buf.push_back(',');
-        if (present[i]) fmt::format_to(std::back_inserter(buf), "{}", row[i] + 0.0);  // + 0.0: no "-0"
-      }
-      buf.push_back('\n');
-      ts.write(buf);
     }
     while (next_snap < snap_steps.size() && snap_steps[next_snap] <= k) {
       if (snap_steps[next_snap] == k) {
-        monitor.shape(model, data, shape);
+        monitor->shape(model, data, shape);
         buf.clear();
         for (int i = 0; i < shape.rows(); ++i) {
-          fmt::format_to(std::back_inserter(buf), "{}", data.t);
-          for (int c = 0; c < 8; ++c) fmt::format_to(std::back_inserter(buf), ",{}", shape(i, c));
+          put_number(buf, data.t);
+          for (int c = 0; c < 8; ++c) {
+            buf.push_back(',');
+            put_number(buf, shape(i, c));
+          }
           buf.push_back('\n');
         }
-        shapes.write(buf);
+        shapes->write(buf);
       }
       ++next_snap;
     }
-  };
-
-  record(0);
-  auto last_progress = wall0;
-  bool printed = false;
-  while (data.status == RunStatus::kRunning) {
-    step(model, data);
-    if (data.status == RunStatus::kRunning || data.status == RunStatus::kFinished) record(data.step);
-    if (opts.progress && (data.step & 1023) == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - wall0 > std::chrono::seconds(2) && now - last_progress > std::chrono::milliseconds(500)) {
-        log << fmt::format("\rtentacle: t = {:.3f} / {:.3f} s ({:.0f}%)", data.t, model.t_end,
-                           100.0 * data.t / model.t_end)
-            << std::flush;
-        last_progress = now;
-        printed = true;
-      }
-    }
   }
-  if (printed) log << "\n";
-  ts.flush();
-  shapes.flush();
+};
 
-  RunOutcome out;
-  out.status = data.status;
-  out.t_end = data.t;
-  out.steps = data.step;
-  out.message = data.status == RunStatus::kFinished ? "ran to the end" : data.message;
-  out.exit_code = data.status == RunStatus::kFinished ? 0 : 1;
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+RunDirectoryWriter::RunDirectoryWriter(const ScenarioSpec& spec, fs::path dir, std::chrono::steady_clock::time_point started)
+    : impl_(std::make_unique<Impl>(spec, std::move(dir), started)) {}
+
+RunDirectoryWriter::~RunDirectoryWriter() = default;
+
+void RunDirectoryWriter::on_start(const Model& model, const Data& data) {
+  Impl& w = *impl_;
+  w.monitor = std::make_unique<Monitor>(model);
+  if (w.spec.output.timeseries) w.ts = std::make_unique<OutputFile>(w.dir / "timeseries.csv");
+  w.shapes = std::make_unique<OutputFile>(w.dir / "shapes.csv");
+  // headers
+  const auto& names = w.monitor->names();
+  if (w.ts) {
+    w.buf.clear();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (i) w.buf.push_back(',');
+      w.buf.append(std::string_view(names[i]));
+    }
+    w.buf.push_back('\n');
+    w.ts->write(w.buf);
+  }
+  w.shapes->write(std::string_view("t,s,theta,q,x,y,z,kappa_theta,kappa_q\n"));
+
+  // sampling and snapshot step indices
+  const double dt = w.spec.integrator.dt;
+  w.every = w.spec.output.sample_every > 0 ? std::max(1LL, std::llround(w.spec.output.sample_every / dt)) : 1;
+  for (double t : w.spec.output.snapshots) w.snap_steps.push_back(std::llround(t / dt));
+  if (w.spec.output.snapshot_every > 0) {
+    const long long k = std::max(1LL, std::llround(w.spec.output.snapshot_every / dt));
+    for (long long s = 0; s <= model.total_steps; s += k) w.snap_steps.push_back(s);
+  }
+  std::sort(w.snap_steps.begin(), w.snap_steps.end());
+  w.snap_steps.erase(std::unique(w.snap_steps.begin(), w.snap_steps.end()), w.snap_steps.end());
+  w.next_snap = 0;
+  w.record(model, data, data.step);
+}
+
+void RunDirectoryWriter::on_step(const Model& model, const Data& data) { impl_->record(model, data, data.step); }
+
+void RunDirectoryWriter::on_finish(const Model& model, const Data& data, const RunSummary& s) {
+  Impl& w = *impl_;
+  const ScenarioSpec& spec = w.spec;
+  if (w.ts) w.ts->close();
+  w.shapes->close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w.started).count();
 
   // summary.json: the final state, or after a failure the last recorded (valid) one
+  std::vector<double>& row = w.row;
+  std::vector<char>& present = w.present;
+  const Monitor& monitor = *w.monitor;
   const int nc = model.plant.n_channels;
-  if (data.status == RunStatus::kFinished) monitor.evaluate(model, data, row, present);
+  if (data.status == RunStatus::kFinished) w.monitor->evaluate(model, data, row, present);
   else {
-    row = last_row;
-    present = last_present;
+    row = w.last_row;
+    present = w.last_present;
   }
   json final_j;
   for (std::size_t i = 0; i < row.size(); ++i)
@@ -215,22 +225,15 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   json phases = json::array();
   for (std::size_t p = 0; p < model.phases.size(); ++p)
     phases.push_back(phase_json(model, model.phases[p], p < data.designs.size() ? &data.designs[p] : nullptr));
-  // performance: final error, settling time (last time the error is farther than 2 % of its total change from its
-  // final value), peak |tau_theta| over the recorded rows of each phase
+  // performance (sim/run.hpp): per phase, at step resolution
   json performance = json::array();
-  for (std::size_t p = 0; p < perf.size(); ++p) {
-    const auto& e = perf[p].err;
-    json j = {{"phase", model.phases[p].spec.name}, {"peak_abs_tau_theta", perf[p].peak_tau}};
-    if (!e.empty()) {
-      const double e0 = e.front().second, ef = e.back().second;
-      double last = e.front().first;
-      for (const auto& [t, v] : e)
-        if (std::abs(v - ef) > 0.02 * std::abs(e0 - ef)) last = t;
-      j["error"] = c_wsv >= 0 && model.phases[p].spec.controller.kind == ControllerKind::kTheorem1 ? "wsv_err_theta"
-                                                                                                   : "kappa_err_theta";
-      j["initial_error"] = e0;
-      j["final_error"] = ef;
-      j["settling_time_2pct"] = last - model.phases[p].t_start;
+  for (const PhaseMetrics& pm : s.phases) {
+    json j = {{"phase", pm.phase}, {"peak_abs_tau_theta", pm.peak_abs_tau_theta}};
+    if (pm.has_error) {
+      j["error"] = pm.error;
+      j["initial_error"] = pm.initial_error;
+      j["final_error"] = pm.final_error;
+      j["settling_time_2pct"] = pm.settling_time_2pct;
     }
     performance.push_back(j);
   }
@@ -238,10 +241,10 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   for (double x : spec.sensors.angle_network.positions) sensors.push_back(x);
   json summary = {
       {"status", to_string(data.status)},
-      {"message", out.message},
-      {"t_end", out.t_end},
-      {"steps", out.steps},
-      {"wall_seconds", out.wall_seconds},
+      {"message", s.message},
+      {"t_end", s.t_end},
+      {"steps", s.steps},
+      {"wall_seconds", wall},
       {"final",
        {{"tip", {row[4], row[5], row[6]}}, {"kappa_tip", channels_json({row[7], row[8]}, 2)}, {"values", final_j}}},
       {"scenario",
@@ -256,20 +259,63 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
       {"diagnostics",
        {{"channels", nc},
         {"nodes", model.plant.n_nodes},
-        {"dt", dt},
+        {"dt", spec.integrator.dt},
         {"plant", model.is_chain ? "chain" : "distributed"},
         {"scheme", model.is_chain ? std::string("chain theta-method") : std::string(enum_name(spec.integrator.scheme))}}}};
   summary["performance"] = performance;
   json warnings = json::array();
-  if (singular_rows > 0)
-    warnings.push_back("singular position: the arm reached the chart singularity sin q = 0 (theta undefined) in " +
-                       std::to_string(singular_rows) + " recorded rows, first at t = " + format_number(singular_first) +
-                       " s");
+  for (int k = 0; k < kWarningKinds; ++k) {
+    const auto kind = static_cast<WarningKind>(k);
+    const WarningStat& ws = s.warnings[kind];
+    if (ws.count == 0) continue;
+    warnings.push_back({{"kind", to_string(kind)},
+                        {"count", ws.count},
+                        {"first_time", ws.first_time},
+                        {"worst", ws.worst},
+                        {"message", warning_message(kind, ws)}});
+  }
   summary["warnings"] = warnings;
   if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
-  std::ofstream js(dir / "summary.json", std::ios::binary);
-  if (!js) throw OutputError("cannot write " + (dir / "summary.json").string());
-  js << summary.dump(2) << "\n";
+  write_file(w.dir / "summary.json", summary.dump(2) + "\n");
+}
+
+void write_resolved(const ScenarioSpec& spec, const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError("cannot create output directory " + dir.string() + ": " + ec.message());
+  write_file(dir / "resolved.yaml", to_yaml(spec));
+}
+
+RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log,
+                            const std::atomic<bool>* stop) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Model model = compile(spec);  // throws InputError
+  const fs::path dir(opts.out_dir);
+  write_resolved(spec, dir);
+  Data data = make_data(model);
+  RunDirectoryWriter writer(spec, dir, wall0);
+  RunObserver* observers[] = {&writer};
+  RunControl control;
+  control.stop = stop;
+  bool printed = false;
+  if (opts.progress)
+    control.progress = [&](double t, double t_end) {
+      log << fmt::format("\rtentacle: t = {:.3f} / {:.3f} s ({:.0f}%)", t, t_end, 100.0 * t / t_end) << std::flush;
+      printed = true;
+    };
+  const RunSummary s = run(model, data, observers, control);
+  if (printed) log << "\n";
+
+  RunOutcome out;
+  out.status = s.status;
+  out.t_end = s.t_end;
+  out.steps = s.steps;
+  out.message = s.message;
+  out.exit_code = s.finished() ? 0 : 1;
+  for (int k = 0; k < kWarningKinds; ++k)
+    if (s.warnings.stat[static_cast<std::size_t>(k)].count > 0)
+      out.warnings.push_back(warning_message(static_cast<WarningKind>(k), s.warnings.stat[static_cast<std::size_t>(k)]));
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }
 

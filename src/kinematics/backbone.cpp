@@ -40,6 +40,28 @@ void backbone(const Eigen::Ref<const Eigen::VectorXd>& s, const Eigen::Ref<const
   require_same(r.rows(), n, "backbone: r rows");
   if (n == 0) return;
   r.row(0) = r0.transpose();
+  // planar arms (q = pi/2 everywhere) and other constant q: sin q and cos q once, a sincos of theta per node;
+  // the same numbers as tangent() per node (the same libm calls on the same arguments)
+  bool constant_q = true;
+  for (Eigen::Index i = 1; i < n && constant_q; ++i) constant_q = q(i) == q(0);
+  if (constant_q) {
+    const double sq = std::sin(q(0)), cq = std::cos(q(0));
+    double x = r0.x(), y = r0.y(), z = r0.z();
+    double cp = std::cos(theta(0)) * sq, sp = std::sin(theta(0)) * sq;
+    for (Eigen::Index i = 1; i < n; ++i) {
+      const double c = std::cos(theta(i)) * sq, sn = std::sin(theta(i)) * sq;
+      const double h = 0.5 * (s(i) - s(i - 1));
+      x += h * (cp + c);
+      y += h * (cq + cq);
+      z += h * (sp + sn);
+      r(i, 0) = x;
+      r(i, 1) = y;
+      r(i, 2) = z;
+      cp = c;
+      sp = sn;
+    }
+    return;
+  }
   Vec3 t_prev = tangent(theta(0), q(0));
   for (Eigen::Index i = 1; i < n; ++i) {
     const Vec3 t_i = tangent(theta(i), q(i));

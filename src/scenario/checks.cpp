@@ -119,6 +119,7 @@ Diagnostics drop_inherited(const Diagnostics& d) {
     if (std::regex_match(item.field, m, phase_controller) && top.count({m[1].str(), item.value, item.rule})) continue;
     out.add(item.field, item.value, item.rule);
   }
+  for (const auto& w : d.warnings()) out.add_warning(w.field, w.value, w.rule);  // warnings kept as they are
   return out;
 }
 

@@ -94,6 +94,15 @@ void check_plant(Diagnostics& d, const Context& c) {
   if (ini.kind == InitialShapeSpec::Kind::kMode && ini.mode < 1)
     d.add("plant.initial.mode", std::to_string(ini.mode), "must be >= 1");
   if (ini.kind == InitialShapeSpec::Kind::kTable) check_table(d, c, "plant.initial", ini.s, ini.theta, ini.q);
+  // warning: a constant-curvature start the grid does not resolve (the runtime kind under_resolved_shape)
+  if (ini.kind == InitialShapeSpec::Kind::kConstantCurvature && p.kind == PlantKind::kDistributed && c.l_ok &&
+      p.nodes >= 8)
+    for (int ch = 0; ch < 2; ++ch)
+      if (std::abs(ini.kappa[ch]) * c.l / p.nodes > 0.5)
+        d.add_warning("plant.initial.kappa[" + std::to_string(ch) + "]", format_number(ini.kappa[ch]),
+                      "turns more than 0.5 rad between neighbouring nodes (|kappa| l / plant.nodes = " +
+                          format_number(std::abs(ini.kappa[ch]) * c.l / p.nodes) +
+                          "): the grid does not resolve the arm; raise plant.nodes");
 }
 
 void check_sampling(Diagnostics& d, const Context& c, const std::string& prefix, const SamplingSpec& s) {

@@ -52,7 +52,9 @@ TEST(CliSummary, ChartSingularityIsReportedNotPassedThrough) {
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto s = nlohmann::json::parse(read_text(tmp / "tentacle-out/summary.json"));
   ASSERT_EQ(s["warnings"].size(), 1u);
-  EXPECT_EQ(s["warnings"][0].get<std::string>().rfind("singular position: the arm reached the chart singularity", 0), 0u);
+  EXPECT_EQ(s["warnings"][0]["kind"], "singular_position");
+  EXPECT_EQ(s["warnings"][0]["first_time"].get<double>(), 0.0);
+  EXPECT_EQ(s["warnings"][0]["message"].get<std::string>().rfind("singular position: the arm reached the chart singularity", 0), 0u);
   const Csv ts = read_csv(tmp / "tentacle-out/timeseries.csv");
   EXPECT_EQ(ts.rows.front()[ts.column("singular")], "1");
   // and a regular run has no warning

@@ -229,6 +229,7 @@ struct OutputSpec {
   std::vector<double> snapshots;       ///< shapes.csv snapshot times, s (phase-independent, from t = 0)
   double snapshot_every = 0.0;         ///< in addition, a snapshot every this many s; 0 = off
   double cylinder_radius = 0.0;        ///< figures only: draw a cylinder of this radius (Problem B coil), m; 0 = none
+  bool timeseries = true;              ///< write timeseries.csv; false for sweeps (summary.json stays complete)
 
   bool operator==(const OutputSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };

@@ -241,6 +241,7 @@ void describe(V& v, S& p) {
   v.value("snapshots", p.snapshots);
   v.value("snapshot_every", p.snapshot_every);
   v.value("cylinder_radius", p.cylinder_radius);
+  v.value("timeseries", p.timeseries);
 }
 
 template <class V, SpecOf<ScenarioSpec> S>

@@ -44,6 +44,7 @@
 #include "tentacle/sensing/readings.hpp"
 #include "tentacle/sensing/sampler.hpp"
 #include "tentacle/sensing/tip_curvature.hpp"
+#include "tentacle/sim/warnings.hpp"
 
 namespace tentacle {
 
@@ -89,7 +90,7 @@ struct Model {
   double t_end = 0.0;                ///< s
 };
 
-enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed, kSolverFailed };
+enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed, kSolverFailed, kInterrupted };
 const char* to_string(RunStatus s);
 
 /// What the phase's controller design produced (for outputs and diagnostics).
@@ -124,6 +125,7 @@ struct Data {
   RunStatus status = RunStatus::kRunning;
   std::string message;               ///< why the run stopped (failures)
   double t_fail = 0.0;               ///< s
+  Warnings warnings;                 ///< runtime warnings so far (sim/warnings.hpp; check_warnings)
 };
 
 /// Compiles a validated spec (validation runs again here; InputError lists every problem).

@@ -1,0 +1,148 @@
+#include "tentacle/sim/warnings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "tentacle/core/diagnostics.hpp"
+#include "tentacle/kinematics/backbone.hpp"
+#include "tentacle/sim/simulation.hpp"
+
+namespace tentacle {
+
+namespace {
+
+// The spectral radius of the phase's zero-order-hold closed-loop map, from the controller design
+// (PhaseDesign::zoh_spectral_radius, added by the controller-design work); NaN while the design does not provide it.
+// The one place that reads it: wire it here.
+template <class Design>
+double zoh_spectral_radius(const Design& des) {
+  if constexpr (requires { des.zoh_spectral_radius; }) {
+    return static_cast<double>(des.zoh_spectral_radius);
+  } else {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+// the largest angle between neighbouring sample tangents (2.2); 2-D: |Delta theta|
+double largest_tangent_step(const Model& m, const Data& d) {
+  const Eigen::VectorXd& th = sample_angles(m, d, 0);
+  const Eigen::Index n = th.size();
+  double worst = 0.0;
+  if (m.plant.n_channels == 1) {
+    for (Eigen::Index i = 1; i < n; ++i) worst = std::max(worst, std::abs(th(i) - th(i - 1)));
+    return worst;
+  }
+  const Eigen::VectorXd& q = sample_angles(m, d, 1);
+  for (Eigen::Index i = 1; i < n; ++i) {
+    // the tangent map is 1-Lipschitz in each angle (|dt/dq| = 1, |dt/dtheta| = |sin q|), so the angle between the
+    // tangents is at most |Delta theta| + |Delta q|: the exact angle only where that bound is exceeded
+    const double bound = std::abs(th(i) - th(i - 1)) + std::abs(q(i) - q(i - 1));
+    if (bound <= kUnderResolvedAngle || bound <= worst) continue;
+    const double c = kinematics::tangent(th(i), q(i)).dot(kinematics::tangent(th(i - 1), q(i - 1)));
+    worst = std::max(worst, std::acos(std::clamp(c, -1.0, 1.0)));
+  }
+  return worst;
+}
+
+}  // namespace
+
+const char* to_string(WarningKind k) {
+  switch (k) {
+    case WarningKind::kSampledLoopUnstable: return "sampled_loop_unstable";
+    case WarningKind::kFilmSaturation: return "film_adc_saturation";
+    case WarningKind::kCurrentSaturation: return "motor_current_saturation";
+    case WarningKind::kFaceContact: return "vertebra_face_contact";
+    case WarningKind::kUnderResolved: return "under_resolved_shape";
+    case WarningKind::kTorqueSaturation: return "torque_saturation";
+    case WarningKind::kSingularPosition: return "singular_position";
+  }
+  return "unknown";
+}
+
+void check_warnings(const Model& m, Data& d) noexcept {
+  Warnings& w = d.warnings;
+  const double t = d.t;
+  if (m.phases.empty() || d.phase < 0) return;
+  const PhaseModel& ph = m.phases[static_cast<std::size_t>(d.phase)];
+  const ControllerSpec& c = ph.spec.controller;
+  const bool controlled = d.controller != nullptr;
+  const bool sampled = controlled && !d.continuous;
+
+  // sampled loop unstable: once per phase begun
+  while (w.phases_checked < static_cast<int>(d.designs.size())) {
+    const std::size_t p = static_cast<std::size_t>(w.phases_checked++);
+    const double rho = zoh_spectral_radius(d.designs[p]);
+    const bool phase_sampled = m.phases[p].spec.controller.timing != ControlTiming::kContinuous;
+    if (phase_sampled && d.designs[p].kind != ControllerKind::kNone && rho > 1.0)
+      w.note(WarningKind::kSampledLoopUnstable, m.phases[p].t_start, rho);
+  }
+
+  if (m.is_chain) {
+    // ADC saturation of the film sensor the law reads
+    if (controlled && c.kind == ControllerKind::kTheorem2 && c.film_segment > 0 &&
+        c.film_segment <= static_cast<int>(d.chain.films.size())) {
+      const auto& film = d.chain.films[static_cast<std::size_t>(c.film_segment - 1)];
+      if (film.saturated) w.note(WarningKind::kFilmSaturation, t, std::abs(film.curvature));
+    }
+    // motor current command beyond the driver's limit (the command of plant/chain/tendon.cpp before its clip)
+    const ChainSpec& cs = m.chain.spec;
+    if (cs.actuator == ChainActuator::kTendonMotor) {
+      double worst = 0.0;
+      for (int ch = 0; ch < m.plant.n_channels; ++ch) {
+        const double i = d.chain_input.torque[static_cast<std::size_t>(ch)] / cs.tendon.cable_radius *
+                         cs.motor.pulley_radius / (cs.motor.gear_ratio * cs.motor.torque_constant);
+        worst = std::max(worst, std::abs(i));
+      }
+      if (worst > cs.motor.current_limit) w.note(WarningKind::kCurrentSaturation, t, worst);
+    }
+    if (d.chain.stats.face_contact > 0)
+      w.note(WarningKind::kFaceContact, t, static_cast<double>(d.chain.stats.face_contact));
+  }
+
+  const double step_angle = largest_tangent_step(m, d);
+  if (step_angle > kUnderResolvedAngle) w.note(WarningKind::kUnderResolved, t, step_angle);
+
+  if (sampled && c.torque_limit > 0.0) {
+    double worst = 0.0;
+    for (int ch = 0; ch < m.plant.n_channels; ++ch) worst = std::max(worst, std::abs(d.tau_cmd[ch]));
+    if (worst >= c.torque_limit) w.note(WarningKind::kTorqueSaturation, t, worst);
+  }
+
+  if (m.plant.n_channels > 1) {
+    bool singular = m.is_chain && d.chain.stats.singular;
+    const Eigen::VectorXd& q = sample_angles(m, d, 1);
+    for (Eigen::Index i = 0; i < q.size() && !singular; ++i) singular = kinematics::chart_singular(q(i));
+    if (singular) w.note(WarningKind::kSingularPosition, t, 1.0);
+  }
+}
+
+std::string warning_message(WarningKind k, const WarningStat& s) {
+  const std::string n = std::to_string(s.count), t0 = format_number(s.first_time), v = format_number(s.worst);
+  const std::string when = " in " + n + " step" + (s.count == 1 ? "" : "s") + ", first at t = " + t0 + " s";
+  switch (k) {
+    case WarningKind::kSampledLoopUnstable:
+      return "sampled loop unstable: the zero-order-hold closed loop of " + n + " phase" + (s.count == 1 ? "" : "s") +
+             " has spectral radius " + v + " > 1 (first phase starting at t = " + t0 +
+             " s): raise controller.rate_hz or lower the gains";
+    case WarningKind::kFilmSaturation:
+      return "film ADC saturation: the thick-film sensor the law reads clipped" + when +
+             " (true curvature up to " + v + " rad/m)";
+    case WarningKind::kCurrentSaturation:
+      return "motor current saturation: the current command exceeded motor.current_limit" + when + " (up to " + v +
+             " A)";
+    case WarningKind::kFaceContact:
+      return "vertebra face contact: joints bent beyond the contact angle (faces touch; contact is not modelled)" +
+             when + " (up to " + v + " joints)";
+    case WarningKind::kUnderResolved:
+      return "under-resolved shape: neighbouring tangents more than 0.5 rad apart" + when + " (up to " + v +
+             " rad): refine the grid (plant.nodes; on the chain plant.chain.links)";
+    case WarningKind::kTorqueSaturation:
+      return "torque saturation: the command sat at controller.torque_limit" + when + " (|tau| = " + v + " N m)";
+    case WarningKind::kSingularPosition:
+      return "singular position: the arm reached the chart singularity sin q = 0 (theta undefined)" + when;
+  }
+  return "unknown warning";
+}
+
+}  // namespace tentacle
