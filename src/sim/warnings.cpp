@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/kinematics/backbone.hpp"
@@ -24,21 +25,33 @@ double zoh_spectral_radius(const Design& des) {
   }
 }
 
-// the largest angle between neighbouring sample tangents (2.2); 2-D: |Delta theta|
+// the angle between neighbouring sample tangents where it exceeds kUnderResolvedAngle somewhere: the largest one
+// (rad); otherwise some value <= kUnderResolvedAngle. A vectorised pass first (no libm), the exact angles only
+// when that pass finds a step above the threshold.
 double largest_tangent_step(const Model& m, const Data& d) {
   const Eigen::VectorXd& th = sample_angles(m, d, 0);
   const Eigen::Index n = th.size();
-  double worst = 0.0;
+  if (n < 2) return 0.0;
+  const auto dth = (th.tail(n - 1) - th.head(n - 1)).cwiseAbs();
   if (m.plant.n_channels == 1) {
-    for (Eigen::Index i = 1; i < n; ++i) worst = std::max(worst, std::abs(th(i) - th(i - 1)));
+    const double raw = dth.maxCoeff();
+    if (!(raw > kUnderResolvedAngle)) return raw;
+    double worst = 0.0;  // planar: the angle between the tangents is |Delta theta| folded into [0, pi]
+    for (Eigen::Index i = 1; i < n; ++i) {
+      double a = std::fmod(std::abs(th(i) - th(i - 1)), 2.0 * std::numbers::pi);
+      if (a > std::numbers::pi) a = 2.0 * std::numbers::pi - a;
+      worst = std::max(worst, a);
+    }
     return worst;
   }
   const Eigen::VectorXd& q = sample_angles(m, d, 1);
+  // the tangent map is 1-Lipschitz in each angle (|dt/dq| = 1, |dt/dtheta| = |sin q|), so the angle between the
+  // tangents is at most |Delta theta| + |Delta q|
+  const double bound = (dth + (q.tail(n - 1) - q.head(n - 1)).cwiseAbs()).maxCoeff();
+  if (!(bound > kUnderResolvedAngle)) return bound;
+  double worst = 0.0;
   for (Eigen::Index i = 1; i < n; ++i) {
-    // the tangent map is 1-Lipschitz in each angle (|dt/dq| = 1, |dt/dtheta| = |sin q|), so the angle between the
-    // tangents is at most |Delta theta| + |Delta q|: the exact angle only where that bound is exceeded
-    const double bound = std::abs(th(i) - th(i - 1)) + std::abs(q(i) - q(i - 1));
-    if (bound <= kUnderResolvedAngle || bound <= worst) continue;
+    if (std::abs(th(i) - th(i - 1)) + std::abs(q(i) - q(i - 1)) <= std::max(worst, kUnderResolvedAngle)) continue;
     const double c = kinematics::tangent(th(i), q(i)).dot(kinematics::tangent(th(i - 1), q(i - 1)));
     worst = std::max(worst, std::acos(std::clamp(c, -1.0, 1.0)));
   }

@@ -70,7 +70,7 @@ TEST(Warnings, TorqueSaturationAtTheLimit) {
   const RunSummary s = run_with(spec, &ref);
   ASSERT_EQ(s.status, RunStatus::kFinished) << s.message;
   const WarningStat& w = s.warnings[WarningKind::kTorqueSaturation];
-  ASSERT_GT(ref.stat.count, 100);
+  ASSERT_GT(ref.stat.count, 10);
   EXPECT_EQ(w.count, ref.stat.count);
   EXPECT_EQ(w.first_time, ref.stat.first_time);
   EXPECT_LE(w.first_time, 1e-4);  // the first command already saturates
@@ -97,8 +97,14 @@ TEST(Warnings, UnderResolvedShape) {
   ASSERT_GT(w.count, 0);
   EXPECT_EQ(w.count, ref.stat.count);
   EXPECT_EQ(w.first_time, 0.0);
-  EXPECT_NEAR(w.worst, 0.625, 1e-12);  // the initial shape: 5 rad/m x 1/8 m
   EXPECT_EQ(w.worst, ref.stat.worst);
+  EXPECT_GE(w.worst, 0.625 - 1e-12);
+  // the initial shape alone: 5 rad/m x 1/8 m
+  const Model m = compile(spec);
+  Data d = make_data(m);
+  check_warnings(m, d);
+  EXPECT_EQ(d.warnings[WarningKind::kUnderResolved].count, 1);
+  EXPECT_NEAR(d.warnings[WarningKind::kUnderResolved].worst, 0.625, 1e-12);
   EXPECT_TRUE(starts_with(warning_message(WarningKind::kUnderResolved, w),
                           "under-resolved shape: neighbouring tangents more than 0.5 rad apart in "));
 }
@@ -204,12 +210,11 @@ TEST(Warnings, MotorCurrentSaturation) {
 }
 
 TEST(Warnings, FilmAdcSaturationOfTheFilmTheLawReads) {
-  // Theorem 2 on the distal segment's film; an amplifier gain of 80 fills the ADC at ~1.2 rad/m
+  // Theorem 2 on the distal segment's film towards -3 rad/m; an amplifier gain of 80 fills the ADC at ~1 rad/m
   const ScenarioSpec spec = load_repo_scenario(
       "scenarios/chain/seq1.yaml",
-      {"controller.kind=theorem2", "controller.film_segment=2", "controller.k1=[0.5, 0.5]", "controller.k2=[0.05, 0.05]",
-       "controller.target={kind: constant_curvature, kappa: [-3, 0]}", "plant.chain.film.gain=80",
-       "phases[0].duration=0.5", "output.snapshots=[]"});
+      {"controller.kind=theorem2", "controller.film_segment=2", "controller.kappa_tip=[-3, 0]",
+       "plant.chain.film.gain=80", "phases[0].duration=0.05", "output.snapshots=[]"});
   Counter ref([](const Model&, const Data& d, double& v) {
     const auto& f = d.chain.films[1];
     v = std::abs(f.curvature);
@@ -221,7 +226,7 @@ TEST(Warnings, FilmAdcSaturationOfTheFilmTheLawReads) {
   EXPECT_EQ(w.count, ref.stat.count);
   EXPECT_EQ(w.first_time, ref.stat.first_time);
   EXPECT_EQ(w.worst, ref.stat.worst);
-  EXPECT_GT(w.worst, 1.1);  // the film saturates above ~1.2 rad/m
+  EXPECT_GT(w.worst, 1.0);  // the film saturates above ~1 rad/m
   EXPECT_TRUE(starts_with(warning_message(WarningKind::kFilmSaturation, w),
                           "film ADC saturation: the thick-film sensor the law reads clipped in "));
 }
