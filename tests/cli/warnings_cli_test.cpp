@@ -37,7 +37,7 @@ TEST(CliWarnings, RunPrintsValidationWarningsAndWritesRuntimeOnesToTheSummary) {
   EXPECT_EQ(w["kind"], "under_resolved_shape");
   EXPECT_EQ(w["first_time"].get<double>(), 0.0);
   EXPECT_GT(w["count"].get<long long>(), 0);
-  EXPECT_NEAR(w["worst"].get<double>(), 0.625, 1e-12);
+  EXPECT_GE(w["worst"].get<double>(), 0.625 - 1e-12);  // 5 rad/m x 1/8 m at t = 0, more as the arm moves
   EXPECT_EQ(w["message"].get<std::string>().rfind("under-resolved shape: neighbouring tangents more than 0.5 rad apart in ", 0), 0u);
   // without --quiet the runtime warning is printed too
   const CliResult loud = run_cli(tmp.path(), concat({"run", "--out", "loud"}, kCoarse));
