@@ -171,7 +171,8 @@ DistributedData make_distributed_data(const DistributedModel& m) {
     d.v[ch] = Eigen::VectorXd::Zero(n);
     d.lock_ref[ch] = d.w[ch];
     d.h[ch] = Eigen::VectorXd::Zero(n);
-    for (auto* x : {&d.rv[ch], &d.i2[ch], &d.g1[ch], &d.g2[ch], &d.wk[ch], &d.vk[ch], &d.fb_ars.c[ch],
+    for (auto* x : {&d.rv[ch], &d.i2[ch], &d.g1[ch], &d.g2[ch], &d.wk[ch], &d.vk[ch], &d.fb_a[ch], &d.fb_b[ch],
+                    &d.fb_ars.c[ch],
                     &d.fb_bdf.c[ch], &d.w_prev[ch], &d.v_prev[ch], &d.h_prev[ch]})
       *x = Eigen::VectorXd::Zero(n);
     for (int k = 0; k < 4; ++k) {
@@ -203,9 +204,6 @@ void set_layout(const DistributedModel& m, DistributedData& d, int layout) {
 void set_feedback(const DistributedModel& m, DistributedData& d, const std::array<const Eigen::VectorXd*, 2>& a,
                   const std::array<const Eigen::VectorXd*, 2>& b) {
   const PlantLayout& lay = m.layouts[d.layout];
-  d.fb_a = a;
-  d.fb_b = b;
-  restart_history(d);
   for (int ch = 0; ch < m.n_channels; ++ch) {
     if (a[ch] != nullptr && a[ch]->size() != m.n_nodes)
       throw std::invalid_argument("set_feedback: a has size " + std::to_string(a[ch]->size()) + ", expected " +
@@ -213,6 +211,16 @@ void set_feedback(const DistributedModel& m, DistributedData& d, const std::arra
     if (b[ch] != nullptr && b[ch]->size() != m.n_nodes)
       throw std::invalid_argument("set_feedback: b has size " + std::to_string(b[ch]->size()) + ", expected " +
                                   std::to_string(m.n_nodes));
+  }
+  restart_history(d);
+  for (int ch = 0; ch < 2; ++ch) {  // owned copies (same size as preallocated: no allocation)
+    const bool on = ch < m.n_channels;
+    d.has_fb_a[ch] = on && a[ch] != nullptr;
+    d.has_fb_b[ch] = on && b[ch] != nullptr;
+    if (d.has_fb_a[ch]) d.fb_a[ch] = *a[ch];
+    if (d.has_fb_b[ch]) d.fb_b[ch] = *b[ch];
+  }
+  for (int ch = 0; ch < m.n_channels; ++ch) {
     const ChannelOperator& op = m.ops[d.layout][ch];
     for (auto [fb, st] : {std::pair{&d.fb_ars, &op.ars}, std::pair{&d.fb_bdf, &op.bdf}}) {
       fb->cu[ch] = 0.0;

@@ -347,8 +347,8 @@ RunStatus step(const Model& m, Data& d) {
     u.schedule_t0 = ph.t_start;
   } else if (d.continuous) {
     u.offset = d.law.offset;
-    u.a = d.plant.fb_a;
-    u.b = d.plant.fb_b;
+    u.a = feedback_a(d.plant);  // pointers into d, built per step (d may have moved)
+    u.b = feedback_b(d.plant);
   } else {
     if ((d.step - ph.first_step) % ph.control_period_steps == 0) {
       d.controller->compute(d.readings, d.tau_cmd);

@@ -146,8 +146,10 @@ struct DistributedData {
   std::array<Eigen::VectorXd, 2> lock_ref;  ///< w at the start of the phase (rigid locked suffix)
   Channels tau{0.0, 0.0};                ///< torque applied at the end of the last step, N m
   int layout = 0;                        ///< active layout id
-  // feedback for the active layout: the law (set_feedback) and its caches per stage coefficient
-  std::array<const Eigen::VectorXd*, 2> fb_a{nullptr, nullptr}, fb_b{nullptr, nullptr};
+  // feedback for the active layout: the law (set_feedback copies it here: owned by value, so a DistributedData
+  // can be moved) and its caches per stage coefficient
+  std::array<Eigen::VectorXd, 2> fb_a, fb_b;  ///< a, b of the law (n_nodes, preallocated); valid where has_fb_*
+  std::array<bool, 2> has_fb_a{false, false}, has_fb_b{false, false};
   FeedbackCache fb_ars, fb_bdf;
   // SBDF2 history (restart rule in the file comment): y_{n-1} = (w_prev, v_prev) on the free nodes and
   // h_prev = h(w_{n-1}); valid only while `history` is true
@@ -173,10 +175,20 @@ DistributedData make_distributed_data(const DistributedModel& m);
 /// rates of the newly frozen nodes. Call between steps (phase change). Throws on a bad id.
 void set_layout(const DistributedModel& m, DistributedData& d, int layout);
 
-/// Declares the linear feedback law used by the following steps (null pointers: none). Precomputes the
-/// Sherman-Morrison scalars for the active layout. Call after set_layout, between steps.
+/// Declares the linear feedback law used by the following steps (null pointers: none). The rows are copied
+/// into d.fb_a / d.fb_b (preallocated: no allocation; the caller's vectors need not outlive the call).
+/// Precomputes the Sherman-Morrison scalars for the active layout. Call after set_layout, between steps.
 void set_feedback(const DistributedModel& m, DistributedData& d, const std::array<const Eigen::VectorXd*, 2>& a,
                   const std::array<const Eigen::VectorXd*, 2>& b);
+
+/// The declared feedback rows as BoundaryTorque pointers into d (null where none): build them per step, never
+/// keep them across a move of d.
+inline std::array<const Eigen::VectorXd*, 2> feedback_a(const DistributedData& d) {
+  return {d.has_fb_a[0] ? &d.fb_a[0] : nullptr, d.has_fb_a[1] ? &d.fb_a[1] : nullptr};
+}
+inline std::array<const Eigen::VectorXd*, 2> feedback_b(const DistributedData& d) {
+  return {d.has_fb_b[0] ? &d.fb_b[0] : nullptr, d.has_fb_b[1] ? &d.fb_b[1] : nullptr};
+}
 
 /// Drops the SBDF2 history: the next step is a one-step ARS222 step. Call after changing d.w or d.v by
 /// hand (set_layout and set_feedback call it). No effect on the other schemes.

@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "tentacle/control/controller.hpp"
@@ -125,6 +126,11 @@ struct Data {
   std::string message;               ///< why the run stopped (failures)
   double t_fail = 0.0;               ///< s
 };
+
+// A Data holds no pointer into itself (the plant owns its feedback rows by value): it can be moved, e.g. into a
+// std::vector, between steps, and the moved-to Data continues the run bit for bit (tests/sim/data_move_test.cpp).
+static_assert(std::is_nothrow_move_constructible_v<Data> && std::is_nothrow_move_assignable_v<Data>,
+              "Data must be nothrow movable");
 
 /// Compiles a validated spec (validation runs again here; InputError lists every problem).
 Model compile(const ScenarioSpec& spec);
