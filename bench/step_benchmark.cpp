@@ -5,6 +5,7 @@
 #include "tentacle/io/scenario_yaml.hpp"
 #include "tentacle/plant/distributed_plant.hpp"
 #include "tentacle/sim/simulation.hpp"
+#include "../src/sim/pipeline.hpp"
 
 using namespace tentacle;
 
@@ -87,22 +88,21 @@ void BM_Sequence1Sampled10kHz(benchmark::State& state) {
 }
 BENCHMARK(BM_Sequence1Sampled10kHz)->Unit(benchmark::kMillisecond);
 
-// one control step: sensing (3 angle sensors + tip sensor) and the Theorem 1 law, N = 96
+// one control period of a rig loop, as the simulation runs it: the real sensing (every sensor's functional, the
+// sampling banks, internal::sense) then PhaseController::command (the Theorem 1 law, limits), N = 96, 1 kHz
 void BM_ControlStep(benchmark::State& state) {
   ScenarioSpec s = default_spec();
-  for (auto& ph : s.phases) ph.controller.timing = ControlTiming::kSampled;
+  for (auto& ph : s.phases) {
+    ph.controller.timing = ControlTiming::kSampled;
+    ph.controller.torque_limit = 0.5;
+    ph.controller.torque_rate_limit = 100.0;
+  }
   const Model m = compile(s);
   Data d = make_data(m);
-  const PhaseModel& ph = m.phases[0];
   Channels tau{0, 0};
   for (auto _ : state) {
-    for (int i = 0; i < m.n_sensors; ++i) {
-      d.readings.y[0](i) = ph.network_rows[i].dot(d.plant.w[0]);
-      d.readings.y_rate[0](i) = ph.network_rows[i].dot(d.plant.v[0]);
-    }
-    d.readings.kappa_m[0] = m.tip_row.dot(d.plant.w[0]);
-    d.readings.kappa_m_rate[0] = m.tip_row.dot(d.plant.v[0]);
-    d.controller->compute(d.readings, tau);
+    internal::sense(m, d);
+    tau = d.control.command(d.readings, d.t);
     benchmark::DoNotOptimize(tau);
   }
 }

@@ -88,7 +88,7 @@ std::vector<CertificateTarget> certificate_targets(const ScenarioSpec& spec, std
     const ControllerSpec& c = ph.controller;
     const std::string name = ph.name.empty() ? "phase " + std::to_string(i) : ph.name;
     const std::string path = prefix.empty() ? "controller" : prefix + "[" + std::to_string(i) + "].controller";
-    if (c.kind == ControllerKind::kNone) {
+    if (c.kind == ControllerKind::kNone || c.kind == ControllerKind::kExternal) {
       note("phase " + std::to_string(i) + " (" + name + "): no theorem1/theorem2 controller, not checked");
       continue;
     }

@@ -8,6 +8,8 @@ double TorqueSchedule::eval(int ch, double t) const {
       return spec_.value[ch];
     case TorqueScheduleSpec::Kind::kStep:
       return t >= spec_.at ? spec_.after[ch] : spec_.before[ch];
+    case TorqueScheduleSpec::Kind::kHold:  // the simulation holds the last command itself (simulation.hpp)
+      return 0.0;
     case TorqueScheduleSpec::Kind::kRamp: {
       if (t <= spec_.start) return spec_.from[ch];
       if (t >= spec_.end) return spec_.to[ch];

@@ -25,6 +25,7 @@ struct Context {
   bool l_ok;      // finite and > 0
   double dt;      // integrator.dt
   bool dt_ok;
+  bool external_ok = false;  // ValidateOptions::external_controllers
 };
 
 std::string fmt_interval(double a, double b) { return list_text(std::vector<double>{a, b}); }
@@ -154,7 +155,10 @@ void check_controller(Diagnostics& d, const Context& c, const std::string& prefi
     non_negative(d, prefix + ".k1[" + std::to_string(i) + "]", k.k1[i]);
     non_negative(d, prefix + ".k2[" + std::to_string(i) + "]", k.k2[i]);
   }
-  if (positive(d, prefix + ".rate_hz", k.rate_hz) && k.timing == ControlTiming::kSampled && c.dt_ok) {
+  // rate_hz matters only to a sampled controller (a phase without one is not limited by it)
+  const bool sampled_law = k.kind == ControllerKind::kExternal ||
+                           (k.kind != ControllerKind::kNone && k.timing == ControlTiming::kSampled);
+  if (sampled_law && positive(d, prefix + ".rate_hz", k.rate_hz) && c.dt_ok) {
     const double period = 1.0 / k.rate_hz;
     if (!checks::is_multiple(period, c.dt, 1))
       d.add(prefix + ".rate_hz", format_number(k.rate_hz),
@@ -167,6 +171,14 @@ void check_controller(Diagnostics& d, const Context& c, const std::string& prefi
 
   const SensorsSpec& sensors = c.spec.sensors;
   const bool t1 = k.kind == ControllerKind::kTheorem1, t2 = k.kind == ControllerKind::kTheorem2;
+  if (k.kind == ControllerKind::kExternal) {
+    if (k.timing == ControlTiming::kContinuous)
+      d.add(prefix + ".timing", "continuous", "an external controller runs sampled (timing sampled)");
+    if (!c.external_ok)
+      d.add(prefix + ".kind", "external",
+            "needs a Controller supplied by the caller of the C++ API (make_data(model, ExternalControllers)); "
+            "the command line cannot supply one");
+  }
   if (t1 && !sensors.angle_network.enabled)
     d.add(prefix + ".kind", "theorem1", "needs sensors.angle_network.enabled = true (law (4.2) reads the network)");
   const bool chain = c.spec.plant.kind == PlantKind::kChain;
@@ -269,11 +281,14 @@ void check_output(Diagnostics& d, const Context& c) {
 
 }  // namespace
 
-Diagnostics validate(const ScenarioSpec& spec) {
+Diagnostics validate(const ScenarioSpec& spec) { return validate(spec, ValidateOptions{}); }
+
+Diagnostics validate(const ScenarioSpec& spec, const ValidateOptions& options) {
   Diagnostics d;
   checks::finite_sweep(d, spec);
   const Context c{spec, spec.plant.length, std::isfinite(spec.plant.length) && spec.plant.length > 0,
-                  spec.integrator.dt, std::isfinite(spec.integrator.dt) && spec.integrator.dt > 0};
+                  spec.integrator.dt, std::isfinite(spec.integrator.dt) && spec.integrator.dt > 0,
+                  options.external_controllers};
   check_plant(d, c);
   positive(d, "integrator.dt", spec.integrator.dt);
   positive(d, "integrator.max_angle", spec.integrator.max_angle);

@@ -69,15 +69,9 @@ void sense(const Model& m, Data& d) {
     }
     d.film_bank.update(d.step, d.buffer.data(), d.rng);
     const int period = d.film_bank.period_steps();
-    if (d.step % period == 0 && d.step != d.film_last_step) {
-      const double T = period * m.spec.integrator.dt, tf = m.spec.sensors.film.rate_filter;
-      const double a = T / (tf + T);
-      for (int f = 0; f < m.n_films; ++f) {
-        const double now = d.film_bank.held()[static_cast<std::size_t>(f)];
-        const double raw = d.film_last_step < 0 ? 0.0 : (now - d.readings.film_kappa[f]) / T;
-        d.readings.film_kappa_rate[f] += a * (raw - d.readings.film_kappa_rate[f]);
-        d.readings.film_kappa[f] = now;
-      }
+    if (d.step % period == 0 && d.step != d.film_last_step) {  // a new sample: the rate estimate (public, for rigs)
+      d.film_rate.update(m.n_films, d.film_bank.held().data(), d.readings.film_kappa.data(),
+                         d.readings.film_kappa_rate.data());
       d.film_last_step = d.step;
     }
   }

@@ -4,8 +4,10 @@
 #include "tentacle/plant/chain/chain_from_spec.hpp"
 #include "tentacle/plant/chain/chain_step.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "tentacle/control/check_gains.hpp"
 #include "tentacle/core/diagnostics.hpp"
@@ -40,7 +42,9 @@ const char* to_string(RunStatus s) {
 }
 
 Model compile(const ScenarioSpec& spec) {
-  if (Diagnostics diags = validate(spec); !diags.ok()) throw InputError(diags);
+  ValidateOptions vopts;
+  vopts.external_controllers = true;  // the C++ caller supplies them to make_data
+  if (Diagnostics diags = validate(spec, vopts); !diags.ok()) throw InputError(diags);
   Model m;
   m.spec = spec;
   // one plant layout per distinct lock pattern
@@ -105,7 +109,8 @@ Model compile(const ScenarioSpec& spec) {
       for (const auto& W : p.network.W) p.network_rows.push_back(make_sparse_row(W));
     }
     p.schedule = TorqueSchedule(p.spec.torque);
-    if (p.spec.controller.kind != ControllerKind::kNone && p.spec.controller.timing == ControlTiming::kSampled)
+    if (p.spec.controller.kind != ControllerKind::kNone &&
+        (p.spec.controller.timing == ControlTiming::kSampled || p.spec.controller.kind == ControllerKind::kExternal))
       p.control_period_steps = std::max(1, static_cast<int>(std::lround(1.0 / (p.spec.controller.rate_hz * dt))));
     first += p.n_steps;
     t = p.t_end;
@@ -191,56 +196,146 @@ Eigen::VectorXd design_reading(const Model& m, const ControllerSpec& c) {
          m.chain.film_length;
 }
 
-// switches layout and pressures, designs the controller, declares a continuous law
+// The sampled loop's ZOH map on the design model (PhaseDesign::zoh_spectral_radius): forward differences of one
+// control period of the real plant step (a copy of the design plant's data), the law reading the design model's
+// sensors exactly at the period's start.
+double zoh_spectral_radius(const Model& m, const PhaseModel& ph, Controller& law, const std::array<Eigen::VectorXd, 2>& w0,
+                           const std::array<Eigen::VectorXd, 2>& v0, const Eigen::VectorXd* reading) {
+  const PlantLayout& lay = m.plant.layouts[ph.layout];
+  if (lay.all_locked) return std::numeric_limits<double>::quiet_NaN();
+  const int nc = m.plant.n_channels, nf = lay.n_free(), f = lay.first_free;
+  const int n = 2 * nc * nf;
+  const ControllerSpec& c = ph.spec.controller;
+  DistributedData pd = make_distributed_data(m.plant);
+  set_layout(m.plant, pd, ph.layout);
+  Readings r;
+  const int ns = m.n_sensors;
+  for (int ch = 0; ch < 2; ++ch) {
+    r.y[ch] = Eigen::VectorXd::Zero(ns);
+    r.y_rate[ch] = Eigen::VectorXd::Zero(ns);
+  }
+  r.film_kappa.assign(static_cast<std::size_t>(m.n_films), 0.0);
+  r.film_kappa_rate.assign(static_cast<std::size_t>(m.n_films), 0.0);
+  const auto pack = [&](Eigen::Ref<Eigen::VectorXd> x) {
+    for (int ch = 0; ch < nc; ++ch) {
+      x.segment(2 * ch * nf, nf) = pd.w[ch].segment(f, nf);
+      x.segment((2 * ch + 1) * nf, nf) = pd.v[ch].segment(f, nf);
+    }
+  };
+  // x -> x after one period: sense exactly on the design model, command, hold, step
+  const auto map = [&](const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> out) {
+    for (int ch = 0; ch < 2; ++ch) {
+      pd.w[ch] = w0[ch];
+      pd.v[ch] = v0[ch];
+      pd.lock_ref[ch] = w0[ch];
+    }
+    for (int ch = 0; ch < nc; ++ch) {
+      pd.w[ch].segment(f, nf) = x.segment(2 * ch * nf, nf);
+      pd.v[ch].segment(f, nf) = x.segment((2 * ch + 1) * nf, nf);
+      if (lay.last_free + 1 < m.plant.n_nodes)  // a rigid locked suffix follows the last free node
+        for (int i = lay.last_free + 1; i < m.plant.n_nodes; ++i) {
+          pd.w[ch](i) = pd.w[ch](lay.last_free) + w0[ch](i) - w0[ch](lay.last_free);
+          pd.v[ch](i) = pd.v[ch](lay.last_free);
+        }
+      for (int i = 0; i < ns; ++i) {
+        r.y[ch](i) = ph.design_network.W[i].dot(pd.w[ch]);
+        r.y_rate[ch](i) = ph.design_network.W[i].dot(pd.v[ch]);
+      }
+      if (reading != nullptr) {
+        r.kappa_m[ch] = reading->dot(pd.w[ch]);
+        r.kappa_m_rate[ch] = reading->dot(pd.v[ch]);
+      }
+    }
+    if (reading != nullptr && c.film_segment > 0) {
+      const auto k = static_cast<std::size_t>(c.film_segment - 1);
+      r.film_kappa[k] = r.kappa_m[0];
+      r.film_kappa_rate[k] = r.kappa_m_rate[0];
+    }
+    BoundaryTorque u;
+    law.compute(r, u.offset);
+    restart_history(pd);
+    for (int k = 0; k < ph.control_period_steps; ++k) step_distributed(m.plant, pd, u);
+    pack(out);
+  };
+  Eigen::VectorXd x0(n), f0(n), xp(n), fp(n);
+  for (int ch = 0; ch < 2; ++ch) {
+    pd.w[ch] = w0[ch];
+    pd.v[ch] = v0[ch];
+  }
+  pack(x0);
+  map(x0, f0);
+  Eigen::MatrixXd J(n, n);
+  const double h = 1e-7;
+  for (int j = 0; j < n; ++j) {
+    xp = x0;
+    xp(j) += h;
+    map(xp, fp);
+    J.col(j) = (fp - f0) / h;
+  }
+  if (!J.allFinite()) return std::numeric_limits<double>::infinity();
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(J, false);
+  if (es.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  return es.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+// switches layout and pressures, designs the controller, declares a continuous law, issues the first command
 void begin_phase(const Model& m, Data& d, int p) {
+  const Channels last_applied = m.is_chain ? d.plant.tau : d.plant.tau;  // the command applied before this phase
   d.phase = p;
   const PhaseModel& ph = m.phases[p];
   set_layout(m.plant, d.plant, ph.layout);
   if (m.is_chain) d.chain_input.pressure = phase_pressures(m.spec.plant, ph.spec);
-  d.controller.reset();
   d.continuous = false;
+  d.hold = false;
   PhaseDesign design;
   const ControllerSpec& c = ph.spec.controller;
   design.kind = c.kind;
+  const double period = ph.control_period_steps * m.spec.integrator.dt;
   const std::array<Eigen::VectorXd, 2> w_now = design_state(m, d);
-  if (c.kind == ControllerKind::kTheorem1) {
-    design.t1 = design_theorem1(m.plant, ph.layout, ph.design_network, c, w_now);
-    if (!design.t1.ok) {
-      d.designs.push_back(design);
-      fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t1.message);
-      return;
-    }
-    d.controller = std::make_unique<Theorem1Controller>(design.t1.gains);
-  } else if (c.kind == ControllerKind::kTheorem2) {
-    const Eigen::VectorXd reading = design_reading(m, c);
-    design.t2 = design_theorem2(m.plant, ph.layout, c, w_now, &reading);
-    if (!design.t2.ok) {
-      d.designs.push_back(design);
-      fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + design.t2.message);
-      return;
-    }
-    d.controller = std::make_unique<Theorem2Controller>(design.t2.gains);
+  Eigen::VectorXd reading;
+  if (c.kind == ControllerKind::kTheorem2) reading = design_reading(m, c);
+  if (c.kind == ControllerKind::kExternal) {
+    d.control.attach(d.external[static_cast<std::size_t>(p)], c, period);
+  } else if (!d.control.design(c, m.plant, ph.layout, ph.design_network, w_now,
+                               c.kind == ControllerKind::kTheorem2 ? &reading : nullptr, period)) {
+    design.t1 = d.control.theorem1();
+    design.t2 = d.control.theorem2();
+    d.designs.push_back(design);
+    fail(d, RunStatus::kDesignFailed, "phase '" + ph.spec.name + "': " + d.control.message());
+    return;
   }
+  if (c.kind == ControllerKind::kTheorem1) design.t1 = d.control.theorem1();
+  if (c.kind == ControllerKind::kTheorem2) design.t2 = d.control.theorem2();
   design.alpha = ph.lyapunov_alpha;
-  d.designs.push_back(std::move(design));
-  if (d.controller && c.timing == ControlTiming::kContinuous) {
-    d.controller->linear_law(d.law);
+  Controller* law = d.control.law();
+  if (law != nullptr && c.timing == ControlTiming::kContinuous && c.kind != ControllerKind::kExternal) {
+    law->linear_law(d.law);
     d.continuous = true;
     compose_feedback(m, d, ph);
   }
+  if (law != nullptr && !d.continuous && c.kind != ControllerKind::kExternal) {
+    const std::array<Eigen::VectorXd, 2> v_now =
+        m.is_chain ? std::array<Eigen::VectorXd, 2>{Eigen::VectorXd::Zero(m.plant.n_nodes),
+                                                    Eigen::VectorXd::Zero(m.plant.n_nodes)}
+                   : d.plant.v;
+    design.zoh_spectral_radius =
+        zoh_spectral_radius(m, ph, *law, w_now, v_now, c.kind == ControllerKind::kTheorem2 ? &reading : nullptr);
+  }
+  d.designs.push_back(std::move(design));
+  if (law == nullptr && ph.spec.torque.kind == TorqueScheduleSpec::Kind::kHold) {
+    d.hold = true;
+    d.tau_cmd = last_applied;
+  }
 }
 
-void apply_limits(const ControllerSpec& c, double period, Data& d) {
-  for (int ch = 0; ch < 2; ++ch) {
-    double tau = d.tau_cmd[ch];
-    if (c.torque_rate_limit > 0) {
-      const double dmax = c.torque_rate_limit * period;
-      tau = std::clamp(tau, d.tau_prev[ch] - dmax, d.tau_prev[ch] + dmax);
-    }
-    if (c.torque_limit > 0) tau = std::clamp(tau, -c.torque_limit, c.torque_limit);
-    d.tau_cmd[ch] = tau;
-    d.tau_prev[ch] = tau;
-  }
+// the sampled command of the current step, if one is due: the phase's first step and the global instants
+// k % period == 0 (aligned with the sensors' instants); every command goes through the limits
+void issue_command(const Model& m, Data& d) {
+  const PhaseModel& ph = m.phases[d.phase];
+  if (d.continuous || d.control.law() == nullptr || d.cmd_step == d.step) return;
+  if (d.step % ph.control_period_steps != 0 && d.step != ph.first_step) return;
+  d.tau_cmd = d.control.command(d.readings, d.t);
+  d.cmd_step = d.step;
 }
 
 // the torque that the first step applies, for the t = 0 record
@@ -248,16 +343,17 @@ Channels initial_torque(const Model& m, Data& d) {
   Channels tau{0.0, 0.0};
   const PhaseModel& ph = m.phases[d.phase];
   for (int ch = 0; ch < m.plant.n_channels; ++ch) {
-    if (!d.controller) {
+    if (d.hold) {
+      tau[ch] = d.tau_cmd[ch];
+    } else if (d.control.law() == nullptr) {
       tau[ch] = ph.schedule.eval(ch, 0.0);
     } else if (d.continuous) {
       tau[ch] = d.law.offset[ch] + d.fb_a[ch].dot(d.plant.w[ch]) + d.fb_b[ch].dot(d.plant.v[ch]);
     }
   }
-  if (d.controller && !d.continuous) {
-    Channels cmd{0.0, 0.0};
-    d.controller->compute(d.readings, cmd);
-    tau = cmd;
+  if (d.control.law() != nullptr && !d.continuous) {
+    issue_command(m, d);  // the first step's command, through the limits
+    tau = d.tau_cmd;
   }
   return tau;
 }
@@ -284,7 +380,33 @@ RunStatus step_chain(const Model& m, Data& d, const Channels& tau) {
 }  // namespace
 
 Data make_data(const Model& m) {
+  for (std::size_t p = 0; p < m.phases.size(); ++p)
+    if (m.phases[p].spec.controller.kind == ControllerKind::kExternal) {
+      Diagnostics diags;
+      diags.add("phases[" + std::to_string(p) + "].controller.kind", "external",
+                "needs a Controller supplied by the caller of the C++ API (make_data(model, ExternalControllers)), "
+                "got none; the command line cannot supply one");
+      throw InputError(diags);
+    }
+  return make_data(m, ExternalControllers{});
+}
+
+Data make_data(const Model& m, const ExternalControllers& external) {
+  if (!external.empty() && external.size() != m.phases.size())
+    throw std::invalid_argument("make_data: expected 0 or " + std::to_string(m.phases.size()) +
+                                " external controllers (one per phase), got " + std::to_string(external.size()));
+  for (std::size_t p = 0; p < m.phases.size(); ++p) {
+    const bool ext = m.phases[p].spec.controller.kind == ControllerKind::kExternal;
+    const bool given = p < external.size() && external[p] != nullptr;
+    if (ext != given)
+      throw std::invalid_argument("make_data: phase " + std::to_string(p) + " ('" + m.phases[p].spec.name +
+                                  "') has controller.kind = " + (ext ? "external" : "not external") +
+                                  ": expected " + (ext ? "a Controller" : "a null entry") + ", got " +
+                                  (given ? "a Controller" : "none"));
+  }
   Data d;
+  d.external.assign(m.phases.size(), nullptr);
+  for (std::size_t p = 0; p < external.size(); ++p) d.external[p] = external[p];
   d.plant = make_distributed_data(m.plant);
   d.rng = Rng(m.spec.seed);
   const int nc = m.plant.n_channels;
@@ -313,6 +435,7 @@ Data make_data(const Model& m) {
   d.network_bank.configure(m.spec.sensors.angle_network.sampling, nc * m.n_sensors, nc * m.n_sensors, dt);
   d.tip_bank.configure(m.spec.sensors.tip_curvature.sampling, nc, nc, dt);
   d.film_bank.configure(m.spec.sensors.film.sampling, m.n_films, 0, dt);
+  d.film_rate.configure(d.film_bank.period_steps() * dt, m.spec.sensors.film.rate_filter);
   d.buffer.assign(std::max({2 * nc * m.n_sensors, 2 * nc, m.n_films}), 0.0);
   begin_phase(m, d, 0);
   if (m.is_chain) {  // the rig starts with the first phase's pressures established (a segment locked at rest)
@@ -342,7 +465,9 @@ RunStatus step(const Model& m, Data& d) {
   const double dt = m.spec.integrator.dt;
   // 2. control, on the readings of the current state (taken at the end of the previous step)
   BoundaryTorque u;
-  if (!d.controller) {
+  if (d.hold) {
+    u.offset = d.tau_cmd;
+  } else if (d.control.law() == nullptr) {
     u.schedule = &ph.schedule;
     u.schedule_t0 = ph.t_start;
   } else if (d.continuous) {
@@ -350,10 +475,7 @@ RunStatus step(const Model& m, Data& d) {
     u.a = feedback_a(d.plant);  // pointers into d, built per step (d may have moved)
     u.b = feedback_b(d.plant);
   } else {
-    if ((d.step - ph.first_step) % ph.control_period_steps == 0) {
-      d.controller->compute(d.readings, d.tau_cmd);
-      apply_limits(ph.spec.controller, ph.control_period_steps * dt, d);
-    }
+    issue_command(m, d);
     u.offset = d.tau_cmd;
   }
   // 3. integrate the plant, 4. sense the new state
@@ -381,6 +503,64 @@ RunStatus step(const Model& m, Data& d) {
   }
   if (d.step >= m.total_steps) d.status = RunStatus::kFinished;
   return d.status;
+}
+
+std::size_t state_size(const Model& m) {
+  if (m.is_chain) return static_cast<std::size_t>(2 * m.chain.n_dof + m.chain.n_segments + 2);
+  return static_cast<std::size_t>(2 * m.plant.n_channels * m.plant.n_nodes);
+}
+
+std::vector<double> get_state(const Model& m, const Data& d) {
+  std::vector<double> x;
+  x.reserve(state_size(m));
+  const auto put = [&x](const Eigen::VectorXd& v) { x.insert(x.end(), v.data(), v.data() + v.size()); };
+  if (m.is_chain) {
+    put(d.chain.q);
+    put(d.chain.v);
+    x.insert(x.end(), d.chain.pressure.begin(), d.chain.pressure.end());
+    x.push_back(d.chain.current[0]);
+    x.push_back(d.chain.current[1]);
+  } else {
+    for (int ch = 0; ch < m.plant.n_channels; ++ch) {
+      put(d.plant.w[ch]);
+      put(d.plant.v[ch]);
+    }
+  }
+  return x;
+}
+
+void set_state(const Model& m, Data& d, std::span<const double> x) {
+  if (x.size() != state_size(m))
+    throw std::invalid_argument("set_state: expected a state of size " + std::to_string(state_size(m)) + ", got " +
+                                std::to_string(x.size()));
+  if (d.status != RunStatus::kRunning)
+    throw std::invalid_argument(std::string("set_state: expected a running Data, got status ") + to_string(d.status));
+  const double* p = x.data();
+  if (m.is_chain) {
+    const auto n = static_cast<Eigen::Index>(m.chain.n_dof);
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(p, n), v = Eigen::Map<const Eigen::VectorXd>(p + n, n);
+    p += 2 * n;
+    chain_set_state(m.chain, d.chain, q, v);
+    for (double& pr : d.chain.pressure) pr = *p++;
+    d.chain.current = {p[0], p[1]};
+    internal::refresh_chain_samples(m, d);
+  } else {
+    const auto n = static_cast<Eigen::Index>(m.plant.n_nodes);
+    const PlantLayout& lay = m.plant.layouts[d.plant.layout];
+    for (int ch = 0; ch < m.plant.n_channels; ++ch) {
+      d.plant.w[ch] = Eigen::Map<const Eigen::VectorXd>(p, n);
+      d.plant.v[ch] = Eigen::Map<const Eigen::VectorXd>(p + n, n);
+      p += 2 * n;
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (lay.all_locked || i < lay.first_free || i > lay.last_free) d.plant.v[ch](i) = 0.0;
+      d.plant.lock_ref[ch] = d.plant.w[ch];
+    }
+    restart_history(d.plant);
+  }
+  internal::sense(m, d);
+  if (d.continuous)
+    for (int ch = 0; ch < m.plant.n_channels; ++ch)
+      d.plant.tau[ch] = d.law.offset[ch] + d.fb_a[ch].dot(d.plant.w[ch]) + d.fb_b[ch].dot(d.plant.v[ch]);
 }
 
 }  // namespace tentacle

@@ -18,7 +18,7 @@ TEST(ClosedLoop, TheControllerDoesNotSeeStateThatNoSensorSees) {
   Data d = make_data(m);
   for (int k = 0; k < 50; ++k) step(m, d);
   Channels before{0, 0}, after{0, 0};
-  d.controller->compute(d.readings, before);
+  d.control.law()->compute(d.readings, before);
   // bend the arm between the sensor supports (s = 0.25 lies in no support: supports end at 0.06 and start at 0.44)
   Data e = make_data(m);
   for (int k = 0; k < 50; ++k) step(m, e);
@@ -31,12 +31,12 @@ TEST(ClosedLoop, TheControllerDoesNotSeeStateThatNoSensorSees) {
     e.readings.y[0](i) = m.phases[0].network_rows[i].dot(e.plant.w[0]);
     e.readings.y_rate[0](i) = m.phases[0].network_rows[i].dot(e.plant.v[0]);
   }
-  e.controller->compute(e.readings, after);
+  e.control.law()->compute(e.readings, after);
   EXPECT_EQ(before[0], after[0]);
   // and a change that a sensor does see changes the torque
   e.plant.w[0](48) += 0.01;
   e.readings.y[0](1) = m.phases[0].network_rows[1].dot(e.plant.w[0]);
-  e.controller->compute(e.readings, after);
+  e.control.law()->compute(e.readings, after);
   EXPECT_NE(before[0], after[0]);
 }
 
@@ -48,7 +48,7 @@ TEST(ClosedLoop, ContinuousTorqueEqualsTheLawOnTheExactReadings) {
     for (int k = 0; k < 300; ++k) {
       step(m, d);
       Channels tau{0, 0};
-      d.controller->compute(d.exact, tau);
+      d.control.law()->compute(d.exact, tau);
       for (int ch = 0; ch < m.plant.n_channels; ++ch)
         ASSERT_NEAR(tau[ch], d.plant.tau[ch], 1e-9 * (1 + std::abs(tau[ch]))) << file << " step " << k;
     }
@@ -95,20 +95,33 @@ TEST(ClosedLoop, SeededNoiseIsReproducibleAndSeedDependent) {
 }
 
 TEST(ClosedLoop, SaturationAndRateLimitHold) {
+  // both limits must be reached (active) and hold on every row, row 0 (make_data's first command) included.
+  // The limit 0.3 N m is below the equilibrium torque (|tau_d| = 0.354 N m): once reached it stays active.
+  const double limit = 0.3, rate = 20.0, T = 1e-4;
   const Model m = compile(load_repo_scenario(
       "scenarios/paper/seq1.yaml", {"integrator.dt=1e-4", "controller.timing=sampled", "controller.rate_hz=10000",
-                                    "controller.torque_limit=0.5", "controller.torque_rate_limit=20",
+                                    "controller.torque_limit=0.3", "controller.torque_rate_limit=20",
                                     "phases[0].duration=1", "output.snapshots=[]"}));
   Data d = make_data(m);
-  double prev = 0.0, worst_rate = 0.0, worst = 0.0;
+  // row 0: the unlimited law asks for about -8.6 N m; the first command is rate limited from 0
+  EXPECT_EQ(d.plant.tau[0], -rate * T);
+  double prev = d.plant.tau[0], worst = std::abs(prev), worst_step = std::abs(prev);
+  int saturated = 0, rate_limited = 1;
   run_all(m, d, [&](const Data& x) {
-    worst = std::max(worst, std::abs(x.plant.tau[0]));
-    worst_rate = std::max(worst_rate, std::abs(x.plant.tau[0] - prev) / 1e-4);
-    prev = x.plant.tau[0];
+    const double tau = x.plant.tau[0];
+    worst = std::max(worst, std::abs(tau));
+    worst_step = std::max(worst_step, std::abs(tau - prev));
+    if (std::abs(tau) == limit) ++saturated;
+    if (std::abs(std::abs(tau - prev) - rate * T) < 1e-15) ++rate_limited;
+    prev = tau;
   });
   EXPECT_EQ(d.status, RunStatus::kFinished);
-  EXPECT_LE(worst, 0.5 + 1e-12);
-  EXPECT_LE(worst_rate, 20 * (1 + 1e-9));
+  EXPECT_LE(worst, limit);
+  EXPECT_LE(worst_step, rate * T * (1 + 1e-12));
+  // the ramp from 0 to -0.3 at 20 N m/s takes 0.015 s = 150 rate-limited steps; then the saturation holds
+  EXPECT_GE(rate_limited, 150);
+  EXPECT_GT(saturated, 9000) << "of 10000 rows";
+  EXPECT_EQ(d.plant.tau[0], -limit);
 }
 
 }  // namespace

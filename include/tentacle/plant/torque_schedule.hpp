@@ -1,7 +1,8 @@
 #pragma once
 /// \file torque_schedule.hpp
 /// The open-loop boundary torque tau(t) of a phase (constant, step or ramp), per channel, in N m.
-/// Times are relative to the start of the phase.
+/// Times are relative to the start of the phase. kHold (hold the last command applied before the phase) is not
+/// a function of time: the simulation holds that command (sim/simulation.hpp); eval returns 0 for it.
 
 #include "tentacle/scenario/scenario_spec.hpp"
 

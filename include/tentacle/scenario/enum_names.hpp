@@ -65,7 +65,8 @@ template <> struct EnumNames<AngleNetworkSpec::Reading> {
 template <> struct EnumNames<ControllerKind> {
   static constexpr auto table = detail::enum_table(std::pair{ControllerKind::kNone, "none"},
                                                    std::pair{ControllerKind::kTheorem1, "theorem1"},
-                                                   std::pair{ControllerKind::kTheorem2, "theorem2"});
+                                                   std::pair{ControllerKind::kTheorem2, "theorem2"},
+                                                   std::pair{ControllerKind::kExternal, "external"});
 };
 template <> struct EnumNames<DesiredMode> {
   static constexpr auto table = detail::enum_table(std::pair{DesiredMode::kWsvEquilibrium, "wsv_equilibrium"},
@@ -94,7 +95,8 @@ template <> struct EnumNames<NetworkDomain> {
 template <> struct EnumNames<TorqueScheduleSpec::Kind> {
   using K = TorqueScheduleSpec::Kind;
   static constexpr auto table =
-      detail::enum_table(std::pair{K::kConstant, "constant"}, std::pair{K::kStep, "step"}, std::pair{K::kRamp, "ramp"});
+      detail::enum_table(std::pair{K::kConstant, "constant"}, std::pair{K::kStep, "step"}, std::pair{K::kRamp, "ramp"},
+                         std::pair{K::kHold, "hold"});
 };
 template <> struct EnumNames<TargetShapeSpec::Kind> {
   using K = TargetShapeSpec::Kind;

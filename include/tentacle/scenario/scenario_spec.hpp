@@ -159,7 +159,9 @@ struct TargetShapeSpec {
   bool operator==(const TargetShapeSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
-enum class ControllerKind { kNone, kTheorem1, kTheorem2 };
+/// kExternal: a law supplied by the caller of the C++ API (a Controller*, sim/simulation.hpp: ExternalControllers),
+/// sampled, with the phase's limits; the CLI cannot supply one.
+enum class ControllerKind { kNone, kTheorem1, kTheorem2, kExternal };
 /// Theorem 1 desired state (spec §6.1).
 enum class DesiredMode { kWsvEquilibrium, kLiteral, kTipEquilibrium };
 /// Theorem 2 desired torque (spec §5.2 rule: tau_d is the equilibrium torque of the plant simulated):
@@ -196,7 +198,8 @@ struct ControllerSpec {
 
 /// Open-loop boundary torque tau(t) per channel; times relative to the phase start.
 struct TorqueScheduleSpec {
-  enum class Kind { kConstant, kStep, kRamp };
+  /// kHold: the last command applied before the phase, held through it (an open-loop phase after a controlled one)
+  enum class Kind { kConstant, kStep, kRamp, kHold };
   Kind kind = Kind::kConstant;
   Channels value{0.0, 0.0};     ///< kConstant
   double at = 0.0;              ///< kStep: switch time, s

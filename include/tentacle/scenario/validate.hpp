@@ -28,7 +28,9 @@
 ///   enabled, some support must reach the tip (|l - xi_i| < width/2), else chi(l) = 0 and law (4.2)
 ///   is undefined. Tip curvature [§4.2]: length in [0, l].
 /// - controller, the scenario-level one and each phase's merged one [§6, §7]: k1, k2 >= 0;
-///   rate_hz > 0 (and 1/rate_hz a multiple of dt when timing is sampled); torque_limit,
+///   rate_hz > 0 and 1/rate_hz a multiple of dt, only where a sampled controller uses it (kind theorem1/2
+///   with timing sampled, or external); kind external runs sampled (timing sampled) and, unless
+///   ValidateOptions::external_controllers, is an error (the command line cannot supply the law); torque_limit,
 ///   torque_rate_limit, M >= 0; theorem1 needs the angle network enabled, theorem2 the tip
 ///   curvature sensor; timing continuous needs the sensor it uses ideal (rate 0, no delay, noise or
 ///   quantisation) and no torque limits; theorem1 targets: vertebrae theta non-empty (q empty or
@@ -41,7 +43,14 @@
 
 namespace tentacle {
 
+/// Who runs the scenario: the C++ API can supply the laws of controller.kind = external (sim/simulation.hpp,
+/// ExternalControllers); the command line cannot, so by default kind external is an input error.
+struct ValidateOptions {
+  bool external_controllers = false;  ///< the caller supplies a Controller for each phase of kind external
+};
+
 /// Every semantic problem of `spec`; empty when it is valid.
 Diagnostics validate(const ScenarioSpec& spec);
+Diagnostics validate(const ScenarioSpec& spec, const ValidateOptions& options);
 
 }  // namespace tentacle

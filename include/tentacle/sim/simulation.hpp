@@ -12,10 +12,15 @@
 ///      controller from the design model (control/controller_design.hpp), declare its law to the plant, and
 ///      re-read the sensors on the new phase's sensing domain;
 ///   2. control, on the readings of the current state (taken at the end of the previous step, or by
-///      make_data): a sampled controller computes the torque from `Data::readings` only, at its rate, held
-///      between updates (zero-order hold), then saturation and rate limits; a continuous controller (the
-///      paper's ideal analogue law, ControlTiming::kContinuous) is applied inside the implicit integrator
-///      through its LinearLaw composed with the sensor functionals; an open-loop phase follows its schedule;
+///      make_data): a sampled controller (PhaseController, control/phase_controller.hpp: the same code a rig
+///      loop runs) computes the torque from `Data::readings` only, then rate limit and saturation, held
+///      between updates (zero-order hold). Its instants are global, aligned with the sensors' sample instants
+///      (steps k with k % period == 0, sensors/sampler.hpp), plus the first step of the phase (a phase may
+///      start between instants); the first command of a phase is computed when the phase begins (make_data
+///      for the first: the t = 0 record is the limited command). A continuous controller (the paper's ideal
+///      analogue law, ControlTiming::kContinuous) is applied inside the implicit integrator through its
+///      LinearLaw composed with the sensor functionals; an open-loop phase follows its schedule (kHold: the
+///      last command before the phase, held);
 ///   3. integrate the plant and check for non-finite or diverging values;
 ///   4. sense the new state: every sensor reads the plant through its own linear functional (exact), then
 ///      through its sampling model (rate, delay, noise, quantisation) into `Data::readings`.
@@ -28,13 +33,16 @@
 /// thick-film curvature sensor per segment. The chain runs sampled controllers only.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "tentacle/control/controller.hpp"
 #include "tentacle/control/controller_design.hpp"
+#include "tentacle/control/phase_controller.hpp"
 #include "tentacle/plant/chain/chain_data.hpp"
 #include "tentacle/plant/chain/chain_model.hpp"
 #include "tentacle/plant/distributed_plant.hpp"
@@ -99,6 +107,13 @@ struct PhaseDesign {
   Theorem1Design t1;
   Theorem2Design t2;
   Channels alpha{0.0, 0.0};  ///< alpha of the Lyapunov function V recorded along the run (gain certificate)
+  /// Spectral radius of the sampled loop's zero-order-hold map over one control period, on the design model
+  /// linearised about the phase's start state: the Jacobian (forward differences, step 1e-7 rad) of
+  /// x_k -> x_{k+1} with x = (w, v) on the free nodes, where the law reads the design model's sensors exactly
+  /// (ideal, undelayed: the film rate as the exact rate) at t_k, holds its command (no limits), and the real
+  /// plant integrator advances one period. > 1: the sampled loop is unstable (a warning). NaN where not
+  /// computed: continuous timing, no controller, an external controller, all segments locked.
+  double zoh_spectral_radius = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Data {
@@ -111,15 +126,18 @@ struct Data {
   Readings readings;                 ///< delivered readings (after the sampling model): the controller's input
   SampledBank network_bank, tip_bank, film_bank;
   Rng rng;
-  std::unique_ptr<Controller> controller;
+  PhaseController control;           ///< the current phase's controller: law (designed or external) and limits
+  std::vector<Controller*> external; ///< the caller's controllers per phase (ExternalControllers), not owned
   LinearLaw law;
   std::array<Eigen::VectorXd, 2> fb_a, fb_b;  ///< continuous law composed with the sensors (n_nodes)
   bool continuous = false;
-  Channels tau_cmd{0.0, 0.0};        ///< held command of a sampled controller, N m
-  Channels tau_prev{0.0, 0.0};       ///< last command, for the rate limit
+  Channels tau_cmd{0.0, 0.0};        ///< held command of a sampled controller (or a held open-loop phase), N m
+  bool hold = false;                 ///< the current phase holds tau_cmd open loop (TorqueScheduleSpec::kHold)
+  std::int64_t cmd_step = -1;        ///< step at which the last sampled command was issued
   std::vector<PhaseDesign> designs;  ///< one per phase begun
   std::vector<double> buffer;        ///< exact signals handed to the sampling banks
   std::int64_t film_last_step = -1;  ///< step of the last film sample (for the rate difference)
+  FilmRateEstimator film_rate;       ///< the films' rate estimate (Readings::film_kappa_rate)
   int phase = -1;
   std::int64_t step = 0;             ///< steps taken
   RunStatus status = RunStatus::kRunning;
@@ -134,8 +152,33 @@ static_assert(std::is_nothrow_move_constructible_v<Data> && std::is_nothrow_move
 
 /// Compiles a validated spec (validation runs again here; InputError lists every problem).
 Model compile(const ScenarioSpec& spec);
-/// Allocates and initialises (state at t = 0, first phase begun, sensors read once).
+/// The caller's controllers for phases with controller.kind = external: one entry per phase (null for the
+/// others), not owned, each outliving the run. Its `compute` gets the phase's Readings (as a designed law does)
+/// and must not allocate; the phase's limits apply to its commands; it runs sampled at controller.rate_hz.
+using ExternalControllers = std::vector<Controller*>;
+
+/// Allocates and initialises (state at t = 0, first phase begun, sensors read once, the first command issued).
+/// Throws InputError naming the phase when a phase has controller.kind = external (the CLI cannot supply one).
 Data make_data(const Model& m);
+/// The same with the caller's controllers. Throws std::invalid_argument when `external` has neither 0 nor
+/// m.phases.size() entries, when a phase of kind external has none, or another kind has one (expected vs got).
+Data make_data(const Model& m, const ExternalControllers& external);
+
+/// The state as one flat vector (the run's time and sampled controller state are not part of it):
+///   distributed plant: per channel ch < n_channels (theta, then q): w (n_nodes, rad), then v (n_nodes, rad/s),
+///                      i.e. [w_theta, v_theta, w_q, v_q], size 2 n_channels n_nodes;
+///   chain:             joint angles q (n_dof, rad), joint rates v (n_dof, rad/s), segment pressures (n_segments,
+///                      Pa), motor currents (2, A), size 2 n_dof + n_segments + 2.
+/// state_size(m) gives the size.
+std::size_t state_size(const Model& m);
+std::vector<double> get_state(const Model& m, const Data& d);
+/// Sets the state from the layout above and makes the data consistent with it: frozen (locked) nodes keep no
+/// rate (set to 0), the locked part's shape is re-taken from the new state, SBDF2's history is dropped
+/// (restart_history: the next step is one-step), the sensors are re-read (Readings at the current time) and a
+/// continuous law's torque re-evaluated. The held sampled command is kept until the next control instant.
+/// Throws std::invalid_argument on a wrong size (expected vs got) or a run that has stopped. Not for the loop
+/// (may allocate).
+void set_state(const Model& m, Data& d, std::span<const double> state);
 /// One step, as described above. Returns the status after the step.
 RunStatus step(const Model& m, Data& d);
 /// Time of the data, s.
