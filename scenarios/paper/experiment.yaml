@@ -5,7 +5,8 @@
 # segment read through a Wheatstone bridge and a 16-bit ADC.
 #   Step 1: from vertical, law (4.5) with kappa_theta_d = 1.4 rad/m on segment 1's sensor (Fig. 15).
 #   Step 2: segment 1 locked by pressure; segment 2 bent to kappa_theta_d = -2.25 rad/m on its sensor (Fig. 16).
-#   Between them, 0.25 s with both segments locked and Step 1's torque held: the pressure needs time to build.
+#   Between them, 0.25 s with both segments locked and Step 1's last command held (torque kind hold): the
+#   pressure needs time to build.
 # The paper gives no rig numbers, gains or time scales. The controller is designed on the distributed
 # model of the same arm (plant.theta: the rig's EI, physical gravity, no C term): tau_d is the torque under
 # which that model's static shape gives the film the target reading (tau_desired: equilibrium; with gravity
@@ -56,7 +57,7 @@ phases:
     duration: 0.25
     locked: [1, 2]
     controller: {kind: none}
-    torque: {kind: constant, value: [1.2029933116429585, 0.0]}   # Step 1's tau_d (summary.json, phases[0])
+    torque: {kind: hold}   # Step 1's last command, held while the pressure builds
   - name: step2
     duration: 4.0
     locked: [1]
