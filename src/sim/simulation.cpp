@@ -196,6 +196,46 @@ Eigen::VectorXd design_reading(const Model& m, const ControllerSpec& c) {
          m.chain.film_length;
 }
 
+// max |eigenvalue| of J. First an Arnoldi factorisation (m = 64 steps, reorthogonalised, fixed start vector):
+// O(n^2 m). If its outermost Ritz value lies outside the unit circle and has converged (residual below 1e-9 of
+// it), it is returned: an unstable loop's isolated eigenvalue converges at once. Otherwise (a stable loop: many
+// eigenvalues cluster just inside |z| = 1 and Ritz values there do not settle in 64 steps) the full real Schur
+// form decides, O(10 n^3).
+double outer_eigenvalue_modulus(const Eigen::MatrixXd& J) {
+  const auto n = J.rows();
+  const auto full = [&J] {
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(J, false);
+    return es.info() == Eigen::Success ? es.eigenvalues().cwiseAbs().maxCoeff()
+                                       : std::numeric_limits<double>::quiet_NaN();
+  };
+  const Eigen::Index m = 64;
+  if (n <= 2 * m) return full();
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, m + 1), H = Eigen::MatrixXd::Zero(m + 1, m);
+  for (Eigen::Index i = 0; i < n; ++i) Q(i, 0) = 1.0 + 0.5 * std::sin(1.7 * static_cast<double>(i));
+  Q.col(0).normalize();
+  Eigen::VectorXd w(n);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    w.noalias() = J * Q.col(j);
+    for (int pass = 0; pass < 2; ++pass) {  // Gram-Schmidt twice
+      const Eigen::VectorXd hcol = Q.leftCols(j + 1).transpose() * w;
+      w.noalias() -= Q.leftCols(j + 1) * hcol;
+      H.col(j).head(j + 1) += hcol;
+    }
+    H(j + 1, j) = w.norm();
+    if (!(H(j + 1, j) > 0.0)) return full();
+    Q.col(j + 1) = w / H(j + 1, j);
+  }
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(H.topLeftCorner(m, m), true);
+  if (es.info() != Eigen::Success) return full();
+  Eigen::Index best = 0;
+  es.eigenvalues().cwiseAbs().maxCoeff(&best);
+  const double theta = std::abs(es.eigenvalues()(best));
+  const Eigen::VectorXcd y = es.eigenvectors().col(best);
+  const double residual = H(m, m - 1) * std::abs(y(m - 1)) / y.norm();  // ||J x - theta x|| for the Ritz vector
+  if (theta > 1.0 && residual < 1e-9 * theta) return theta;
+  return full();
+}
+
 // The sampled loop's ZOH map on the design model (PhaseDesign::zoh_spectral_radius): forward differences of one
 // control period of the real plant step (a copy of the design plant's data), the law reading the design model's
 // sensors exactly at the period's start.
@@ -273,9 +313,12 @@ double zoh_spectral_radius(const Model& m, const PhaseModel& ph, Controller& law
     J.col(j) = (fp - f0) / h;
   }
   if (!J.allFinite()) return std::numeric_limits<double>::infinity();
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(J, false);
-  if (es.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-  return es.eigenvalues().cwiseAbs().maxCoeff();
+  const double sc = ph.control_period_steps * m.spec.integrator.dt;  // rates in rad per period: a better-scaled J
+  for (int ch = 0; ch < nc; ++ch) {  // similarity D J D^-1, D = diag(1 on w, sc on v): the same eigenvalues
+    J.middleRows((2 * ch + 1) * nf, nf) *= sc;
+    J.middleCols((2 * ch + 1) * nf, nf) /= sc;
+  }
+  return outer_eigenvalue_modulus(J);
 }
 
 // switches layout and pressures, designs the controller, declares a continuous law, issues the first command
