@@ -118,8 +118,26 @@ Model compile(const ScenarioSpec& spec) {
   }
   m.total_steps = first;
   m.t_end = t;
-  // the Lyapunov alpha of each phase and channel, from the gain certificates
+  // the Lyapunov alpha of each phase and channel, from the gain certificates; each distinct certificate input
+  // is scanned once (phases and channels often share one: the scan dominates compile's cost)
+  struct CachedAlpha {
+    ControllerKind kind;
+    CertificateChannel in;
+    double alpha;
+  };
+  std::vector<CachedAlpha> cache;
+  const auto same = [](const CertificateChannel& a, const CertificateChannel& b) {
+    return a.I_rho == b.I_rho && a.EI == b.EI && a.b == b.b && a.c == b.c && a.sigma_c == b.sigma_c &&
+           a.Lambda == b.Lambda && a.l == b.l && a.k1 == b.k1 && a.k2 == b.k2 && a.M == b.M;
+  };
   for (const CertificateTarget& tgt : certificate_targets(spec)) {
+    const auto hit = std::find_if(cache.begin(), cache.end(), [&](const CachedAlpha& e) {
+      return e.kind == tgt.controller && same(e.in, tgt.inputs);
+    });
+    if (hit != cache.end()) {
+      if (tgt.phase_index < m.phases.size()) m.phases[tgt.phase_index].lyapunov_alpha[tgt.channel] = hit->alpha;
+      continue;
+    }
     const CertificateVariant corr = tgt.controller == ControllerKind::kTheorem1 ? CertificateVariant::kTheorem1Corrected
                                                                                 : CertificateVariant::kTheorem2Corrected;
     const CertificateVariant prin = tgt.controller == ControllerKind::kTheorem1 ? CertificateVariant::kTheorem1Printed
@@ -130,6 +148,7 @@ Model compile(const ScenarioSpec& spec) {
       const CertificateReport rp = certify(prin, tgt.inputs);
       if (rp.holds()) alpha = rp.scan.at.alpha;
     }
+    cache.push_back({tgt.controller, tgt.inputs, alpha});
     if (tgt.phase_index < m.phases.size()) m.phases[tgt.phase_index].lyapunov_alpha[tgt.channel] = alpha;
   }
   return m;
