@@ -37,6 +37,7 @@ const char* to_string(RunStatus s) {
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kDesignFailed: return "design_failed";
     case RunStatus::kSolverFailed: return "solver_failed";
+    case RunStatus::kInterrupted: return "interrupted";
   }
   return "unknown";
 }
@@ -342,7 +343,7 @@ double zoh_spectral_radius(const Model& m, const PhaseModel& ph, Controller& law
 
 // switches layout and pressures, designs the controller, declares a continuous law, issues the first command
 void begin_phase(const Model& m, Data& d, int p) {
-  const Channels last_applied = m.is_chain ? d.plant.tau : d.plant.tau;  // the command applied before this phase
+  const Channels last_applied = d.plant.tau;  // the command applied before this phase (chain: the command)
   d.phase = p;
   const PhaseModel& ph = m.phases[p];
   set_layout(m.plant, d.plant, ph.layout);

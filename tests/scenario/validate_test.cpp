@@ -94,6 +94,9 @@ TEST(Validate, ControlPeriodMustBeAMultipleOfDtOnlyWhenSampled) {
   ScenarioSpec s = base_spec();
   s.controller.rate_hz = 300;
   s.phases[0].controller = s.controller;
+  EXPECT_EQ(problems(s), "");  // no controller: rate_hz unused
+  s.controller.kind = ControllerKind::kTheorem1;
+  s.phases[0].controller = s.controller;
   EXPECT_EQ(problems(s),
             "controller.rate_hz = 300: the control period 1/rate_hz = 0.0033333333333333335 s must be a positive "
             "integer multiple of integrator.dt = 0.001\n");
