@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "signals.hpp"
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/io/run_writer.hpp"
 #include "tentacle/io/scenario_yaml.hpp"
@@ -19,13 +20,15 @@ int main(int argc, char** argv) {
   // run
   std::string scenario, out_dir = "tentacle-out";
   std::vector<std::string> sets;
-  bool quiet = false, plot = false;
+  bool quiet = false, plot = false, force = false;
   auto* run = app.add_subcommand("run", "Run a scenario (the embedded default, the paper's Sequence 1, without one)");
   run->add_option("scenario", scenario, "Scenario YAML file");
   run->add_option("--out", out_dir, "Output directory")->capture_default_str();
   run->add_option("--set", sets, "Override a field: path=value (e.g. plant.theta.EI=0.2, phases[0].duration=2)");
   run->add_flag("--quiet", quiet, "No progress line or final report");
   run->add_flag("--plot", plot, "Also make the figures (tentacle plot DIR)");
+  run->add_flag("--force", force,
+                "Replace an earlier run in the output directory (without it such a directory is refused, exit 2)");
 
   // validate
   std::string vscenario;
@@ -89,7 +92,16 @@ int main(int argc, char** argv) {
       RunOptions opts;
       opts.out_dir = out_dir;
       opts.progress = !quiet;
+      opts.force = force;
+      // SIGINT/SIGTERM end the run at a step boundary, published with status "interrupted" (docs/outputs_safety.md)
+      opts.stop = &cli::install_stop_handlers();
       const RunOutcome r = run_to_directory(*spec, opts, std::cerr);
+      if (r.status == RunStatus::kInterrupted) {
+        const int sig = cli::stop_signal();
+        std::cerr << "tentacle: " << spec->name << ": interrupted by " << cli::signal_name(sig) << " at t = " << r.t_end
+                  << " s (" << r.steps << " steps); wrote " << out_dir << "/ with status interrupted\n";
+        return cli::interrupted_exit_code(sig);
+      }
       if (!quiet)
         std::cerr << "tentacle: " << spec->name << ": " << to_string(r.status) << " (" << r.message << "), t = "
                   << r.t_end << " s, " << r.steps << " steps, " << r.wall_seconds << " s wall; wrote " << out_dir
@@ -106,6 +118,7 @@ int main(int argc, char** argv) {
     return cli::kExitInvalid;
   } catch (const OutputError& e) {
     std::cerr << "tentacle: " << e.what() << "\n";
+    if (*run) std::cerr << "tentacle: nothing was published: " << out_dir << " is as it was before this run\n";
     return cli::kExitInvalid;
   } catch (const std::exception& e) {
     std::cerr << "tentacle: error: " << e.what() << "\n";

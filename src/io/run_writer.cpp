@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
 
+#include "tentacle/io/output_directory.hpp"
 #include "tentacle/io/scenario_yaml.hpp"
 #include "tentacle/scenario/enum_names.hpp"
 #include "tentacle/sim/monitor.hpp"
@@ -21,25 +21,6 @@ namespace tentacle {
 namespace {
 
 using json = nlohmann::json;
-
-// a FILE* with a large buffer, closed on scope exit
-class CsvFile {
- public:
-  explicit CsvFile(const std::filesystem::path& p) : f_(std::fopen(p.string().c_str(), "wb")) {
-    if (f_ == nullptr) throw OutputError("cannot write " + p.string());
-    std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
-  }
-  ~CsvFile() {
-    if (f_ != nullptr) std::fclose(f_);
-  }
-  CsvFile(const CsvFile&) = delete;
-  CsvFile& operator=(const CsvFile&) = delete;
-  void write(const fmt::memory_buffer& b) { std::fwrite(b.data(), 1, b.size(), f_); }
-  void flush() { std::fflush(f_); }
-
- private:
-  std::FILE* f_;
-};
 
 json channels_json(const Channels& c, int n) {
   json j = json::array();
@@ -85,18 +66,15 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   namespace fs = std::filesystem;
   const auto wall0 = std::chrono::steady_clock::now();
   const Model model = compile(spec);  // throws InputError
-  const fs::path dir(opts.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw OutputError("cannot create output directory " + dir.string() + ": " + ec.message());
+  OutputDirectory dir(opts.out_dir, opts.force);  // lock, refuse-or-force, staging (io/output_directory.hpp)
   {
-    std::ofstream y(dir / "resolved.yaml", std::ios::binary);
-    if (!y) throw OutputError("cannot write " + (dir / "resolved.yaml").string());
-    y << to_yaml(spec);
+    CheckedFile y = dir.open("resolved.yaml");
+    y.write(to_yaml(spec));
+    y.close();
   }
   Data data = make_data(model);
   Monitor monitor(model);
-  CsvFile ts(dir / "timeseries.csv"), shapes(dir / "shapes.csv");
+  CheckedFile ts = dir.open("timeseries.csv"), shapes = dir.open("shapes.csv");
   fmt::memory_buffer buf;
   // headers
   for (std::size_t i = 0; i < monitor.names().size(); ++i)
@@ -177,6 +155,10 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   auto last_progress = wall0;
   bool printed = false;
   while (data.status == RunStatus::kRunning) {
+    if (opts.stop != nullptr && opts.stop->load(std::memory_order_relaxed)) {
+      data.status = RunStatus::kInterrupted;  // at a step boundary: every row written so far is whole
+      break;
+    }
     step(model, data);
     if (data.status == RunStatus::kRunning || data.status == RunStatus::kFinished) record(data.step);
     if (opts.progress && (data.step & 1023) == 0) {
@@ -191,20 +173,23 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
     }
   }
   if (printed) log << "\n";
-  ts.flush();
-  shapes.flush();
+  ts.close();
+  shapes.close();
 
   RunOutcome out;
   out.status = data.status;
   out.t_end = data.t;
   out.steps = data.step;
-  out.message = data.status == RunStatus::kFinished ? "ran to the end" : data.message;
+  out.message = data.status == RunStatus::kFinished      ? "ran to the end"
+                : data.status == RunStatus::kInterrupted ? "interrupted by a signal at t = " + format_number(data.t) + " s"
+                                                         : data.message;
   out.exit_code = data.status == RunStatus::kFinished ? 0 : 1;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   // summary.json: the final state, or after a failure the last recorded (valid) one
   const int nc = model.plant.n_channels;
-  if (data.status == RunStatus::kFinished) monitor.evaluate(model, data, row, present);
+  if (data.status == RunStatus::kFinished || data.status == RunStatus::kInterrupted)
+    monitor.evaluate(model, data, row, present);
   else {
     row = last_row;
     present = last_present;
@@ -266,10 +251,11 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
                        std::to_string(singular_rows) + " recorded rows, first at t = " + format_number(singular_first) +
                        " s");
   summary["warnings"] = warnings;
-  if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
-  std::ofstream js(dir / "summary.json", std::ios::binary);
-  if (!js) throw OutputError("cannot write " + (dir / "summary.json").string());
-  js << summary.dump(2) << "\n";
+  if (data.status != RunStatus::kFinished && data.status != RunStatus::kInterrupted) summary["failed_at"] = data.t_fail;
+  CheckedFile js = dir.open("summary.json");
+  js.write(summary.dump(2) + "\n");
+  js.close();
+  dir.publish();  // the whole run appears at once as opts.out_dir
   return out;
 }
 

@@ -35,6 +35,7 @@ const char* to_string(RunStatus s) {
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kDesignFailed: return "design_failed";
     case RunStatus::kSolverFailed: return "solver_failed";
+    case RunStatus::kInterrupted: return "interrupted";
   }
   return "unknown";
 }

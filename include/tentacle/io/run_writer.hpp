@@ -14,11 +14,19 @@
 /// up to the last good state; the summary then says why and when. Numbers are written in shortest
 /// round-trip form: the same scenario and seed give byte-identical files, except summary.json's
 /// `wall_seconds`.
+///
+/// Output safety (io/output_directory.hpp, docs/outputs_safety.md): the files are written into a staging
+/// directory beside DIR and published as DIR by a rename after summary.json, so DIR never holds a
+/// half-written run; a lock beside DIR refuses a second run on it; an earlier run in DIR is refused unless
+/// `force`; every write is checked (a failure throws OutputError, nothing is published, DIR stays as it was).
+/// When `stop` becomes true the run ends at the next step boundary with status `interrupted`, its rows whole,
+/// t_end the time reached, and is published like any other.
 
+#include <atomic>
 #include <iosfwd>
-#include <stdexcept>
 #include <string>
 
+#include "tentacle/io/output_error.hpp"
 #include "tentacle/scenario/scenario_spec.hpp"
 #include "tentacle/sim/simulation.hpp"
 
@@ -27,6 +35,8 @@ namespace tentacle {
 struct RunOptions {
   std::string out_dir = "tentacle-out";
   bool progress = true;   ///< a progress line on stderr for runs longer than about two seconds
+  bool force = false;     ///< replace an earlier run in out_dir (else refused: OutputError)
+  const std::atomic<bool>* stop = nullptr;  ///< checked before every step: true ends the run as interrupted
 };
 
 struct RunOutcome {
@@ -35,17 +45,11 @@ struct RunOutcome {
   double t_end = 0.0;
   long long steps = 0;
   double wall_seconds = 0.0;
-  int exit_code = 0;      ///< 0 finished, 1 numerical failure
-};
-
-/// DIR (or a file in it) cannot be created or written: a usage problem (exit code 2), not a numerical one.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
+  int exit_code = 0;      ///< 0 finished, 1 numerical failure or interrupted (the CLI maps interrupted to 128 + signal)
 };
 
 /// Compiles, runs and writes DIR. Throws InputError for invalid input (exit code 2 is the caller's) and
-/// OutputError when DIR cannot be written.
+/// OutputError (io/output_error.hpp) when DIR is refused or cannot be written; then nothing is published.
 RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log);
 
 }  // namespace tentacle

@@ -89,7 +89,7 @@ struct Model {
   double t_end = 0.0;                ///< s
 };
 
-enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed, kSolverFailed };
+enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed, kSolverFailed, kInterrupted };
 const char* to_string(RunStatus s);
 
 /// What the phase's controller design produced (for outputs and diagnostics).
