@@ -7,4 +7,4 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-./build/tentacle run --out tentacle-out --plot
+./build/tentacle run --out tentacle-out --force --plot  # --force: replace the previous setup run
