@@ -74,6 +74,12 @@ OutputDirectory::OutputDirectory(const fs::path& dir, bool force) : display_(dir
     p = fs::absolute(p, ec).lexically_normal();
     if (p.filename().empty()) p = p.parent_path();
   }
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(p, ec))) {
+    // a link to a directory: the run is staged and published beside the directory it names
+    p = fs::canonical(p, ec);
+    if (ec) throw OutputError(display_ + ": a symbolic link that names no directory (" + ec.message() + ")");
+  }
   if (p.filename().empty() || p == p.root_path())
     throw OutputError(display_ + ": cannot be an output directory (expected a directory path with a name)");
   dir_ = p;
@@ -81,7 +87,6 @@ OutputDirectory::OutputDirectory(const fs::path& dir, bool force) : display_(dir
   parent_ = p.has_parent_path() ? p.parent_path() : fs::path(".");
   lock_path_ = parent_ / ("." + name_ + ".lock");
 
-  std::error_code ec;
   fs::create_directories(parent_, ec);
   if (ec) throw OutputError("cannot create directory " + shown(parent_) + " for " + display_ + ": " + ec.message());
   lock();
@@ -211,6 +216,8 @@ void OutputDirectory::publish() {
     // staging_ now holds the earlier run
     std::error_code ec;
     fs::remove_all(staging_, ec);
+  } else if (errno == ENOENT && ::rename(staging_.c_str(), dir_.c_str()) == 0) {
+    // the earlier run was removed during the run: nothing to replace
   } else if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) {
     // no atomic exchange on this filesystem: move the earlier run aside, then the new one in
     const fs::path old = parent_ / ("." + name_ + ".old-" + std::to_string(::getpid()));

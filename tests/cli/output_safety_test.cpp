@@ -422,6 +422,19 @@ TEST(CliOutputSafety, AnEmptyDirectoryIsUsedAndAnOutWithoutARunIsNeverReplaced) 
   EXPECT_EQ(entries(tmp.path()), (std::set<std::string>{"afile", "empty", "mine"}));
 }
 
+// --out naming a symbolic link to a run directory: the link stays, the directory it names gets the new run.
+TEST(CliOutputSafety, SymbolicLinkOutIsFollowed) {
+  TempDir tmp;
+  ASSERT_EQ(run_cli(tmp.path(), concat({"run", "--quiet", "--out", "real"}, short_run("0.01", "[0]"))).rc, 0);
+  fs::create_directory_symlink("real", tmp.path() / "link");
+  EXPECT_EQ(run_cli(tmp.path(), concat({"run", "--quiet", "--out", "link"}, short_run("0.02", "[0]"))).rc, 2);
+  const CliResult r = run_cli(tmp.path(), concat({"run", "--quiet", "--force", "--out", "link"}, short_run("0.02", "[0]")));
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(tmp.path() / "link"));
+  EXPECT_EQ(expect_complete_run(tmp.path() / "real", "ok").at("t_end").get<double>(), 0.02);
+  EXPECT_EQ(entries(tmp.path()), (std::set<std::string>{"link", "real"}));
+}
+
 // Leftovers of a run killed outright (SIGKILL: no handler, no publish) are cleaned by the next run on that --out.
 TEST(CliOutputSafety, KilledRunLeavesOnlyStagingThatTheNextRunRemoves) {
   TempDir tmp;

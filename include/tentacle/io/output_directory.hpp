@@ -1,7 +1,8 @@
 #pragma once
 /// \file output_directory.hpp
 /// An output directory DIR that readers never see half-written and two runs never share
-/// (docs/outputs_safety.md). With PARENT the directory holding DIR and NAME its last component:
+/// (docs/outputs_safety.md). With PARENT the directory holding DIR and NAME its last component (a DIR that is
+/// a symbolic link is followed: PARENT and NAME are those of the directory it names):
 ///
 ///   lock     PARENT/.NAME.lock, flock(LOCK_EX | LOCK_NB), taken by the constructor and held until the
 ///            object dies (the whole run and the publish). A second run on the same DIR is refused at once
