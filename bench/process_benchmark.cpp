@@ -144,11 +144,12 @@ int main(int argc, char** argv) {
   RunOptions opts;
   opts.out_dir = (tmp / "in-process").string();
   opts.progress = false;
+  opts.force = true;  // the same directory every repetition
   const Sample in_process = median(repeat, [&] { run_to_directory(spec, opts, sink); });
   int rc = 0;
   const std::string out = (tmp / "cli").string();
   const Sample process = median(repeat, std::function<double()>([&] {
-                                  return spawn_and_wait({cli, "run", "--quiet", "--out", out}, rc);
+                                  return spawn_and_wait({cli, "run", "--quiet", "--force", "--out", out}, rc);
                                 }));
   std::error_code ec;
   fs::remove_all(tmp, ec);

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "tentacle/io/checked_file.hpp"
+#include "tentacle/io/output_directory.hpp"
 #include "tentacle/io/scenario_yaml.hpp"
 #include "tentacle/scenario/enum_names.hpp"
 #include "tentacle/sim/monitor.hpp"
@@ -24,46 +26,6 @@ namespace {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
-
-// The one place where the run directory meets the file system: open a file, write buffers to it, close it.
-// A FILE* with a large buffer; close() reports a failed write as OutputError (the destructor closes silently).
-class OutputFile {
- public:
-  explicit OutputFile(const fs::path& p) : path_(p), f_(std::fopen(p.string().c_str(), "wb")) {
-    if (f_ == nullptr) throw OutputError("cannot write " + p.string());
-    std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
-  }
-  ~OutputFile() {
-    if (f_ != nullptr) std::fclose(f_);
-  }
-  OutputFile(const OutputFile&) = delete;
-  OutputFile& operator=(const OutputFile&) = delete;
-  void write(std::string_view b) {
-    if (f_ != nullptr && std::fwrite(b.data(), 1, b.size(), f_) != b.size()) failed_ = true;
-  }
-  void write(const fmt::memory_buffer& b) { write(std::string_view(b.data(), b.size())); }
-  void flush() {
-    if (f_ != nullptr && std::fflush(f_) != 0) failed_ = true;
-  }
-  void close() {
-    if (f_ == nullptr) return;
-    const bool bad = std::ferror(f_) != 0;
-    const int rc = std::fclose(f_);
-    f_ = nullptr;
-    if (failed_ || bad || rc != 0) throw OutputError("cannot write " + path_.string());
-  }
-
- private:
-  fs::path path_;
-  std::FILE* f_;
-  bool failed_ = false;
-};
-
-void write_file(const fs::path& p, std::string_view text) {
-  OutputFile f(p);
-  f.write(text);
-  f.close();
-}
 
 // shortest round-trip form (fmt's "{}", the same bytes), format string compiled
 inline void put_number(fmt::memory_buffer& buf, double x) { fmt::format_to(std::back_inserter(buf), FMT_COMPILE("{}"), x); }
@@ -112,13 +74,17 @@ json phase_json(const Model& m, const PhaseModel& ph, const PhaseDesign* des) {
 }  // namespace
 
 struct RunDirectoryWriter::Impl {
-  Impl(const ScenarioSpec& s, fs::path d, std::chrono::steady_clock::time_point t0)
-      : spec(s), dir(std::move(d)), started(t0) {}
+  Impl(const ScenarioSpec& s, fs::path d, std::chrono::steady_clock::time_point t0, std::string disp)
+      : spec(s), dir(std::move(d)), display(disp.empty() ? dir.string() : std::move(disp)), started(t0) {}
   const ScenarioSpec& spec;
   fs::path dir;
+  std::string display;  // DIR as the messages name it
   std::chrono::steady_clock::time_point started;
   std::unique_ptr<Monitor> monitor;
-  std::unique_ptr<OutputFile> ts, shapes;
+  std::unique_ptr<CheckedFile> ts, shapes;
+  [[nodiscard]] std::unique_ptr<CheckedFile> open(const char* name) const {
+    return std::make_unique<CheckedFile>(dir / name, (fs::path(display) / name).string());
+  }
   fmt::memory_buffer buf;
   std::vector<char> line;  // one timeseries row
   long long every = 1;
@@ -163,16 +129,17 @@ struct RunDirectoryWriter::Impl {
   }
 };
 
-RunDirectoryWriter::RunDirectoryWriter(const ScenarioSpec& spec, fs::path dir, std::chrono::steady_clock::time_point started)
-    : impl_(std::make_unique<Impl>(spec, std::move(dir), started)) {}
+RunDirectoryWriter::RunDirectoryWriter(const ScenarioSpec& spec, fs::path dir, std::chrono::steady_clock::time_point started,
+                                       std::string display)
+    : impl_(std::make_unique<Impl>(spec, std::move(dir), started, std::move(display))) {}
 
 RunDirectoryWriter::~RunDirectoryWriter() = default;
 
 void RunDirectoryWriter::on_start(const Model& model, const Data& data) {
   Impl& w = *impl_;
   w.monitor = std::make_unique<Monitor>(model);
-  if (w.spec.output.timeseries) w.ts = std::make_unique<OutputFile>(w.dir / "timeseries.csv");
-  w.shapes = std::make_unique<OutputFile>(w.dir / "shapes.csv");
+  if (w.spec.output.timeseries) w.ts = w.open("timeseries.csv");
+  w.shapes = w.open("shapes.csv");
   // headers
   const auto& names = w.monitor->names();
   if (w.ts) {
@@ -214,7 +181,8 @@ void RunDirectoryWriter::on_finish(const Model& model, const Data& data, const R
   std::vector<char>& present = w.present;
   const Monitor& monitor = *w.monitor;
   const int nc = model.plant.n_channels;
-  if (data.status == RunStatus::kFinished) w.monitor->evaluate(model, data, row, present);
+  if (data.status == RunStatus::kFinished || data.status == RunStatus::kInterrupted)
+    w.monitor->evaluate(model, data, row, present);
   else {
     row = w.last_row;
     present = w.last_present;
@@ -275,28 +243,27 @@ void RunDirectoryWriter::on_finish(const Model& model, const Data& data, const R
                         {"message", warning_message(kind, ws)}});
   }
   summary["warnings"] = warnings;
-  if (data.status != RunStatus::kFinished) summary["failed_at"] = data.t_fail;
-  write_file(w.dir / "summary.json", summary.dump(2) + "\n");
+  if (data.status != RunStatus::kFinished && data.status != RunStatus::kInterrupted) summary["failed_at"] = data.t_fail;
+  write_file_checked(w.dir / "summary.json", summary.dump(2) + "\n", (fs::path(w.display) / "summary.json").string());
 }
 
 void write_resolved(const ScenarioSpec& spec, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw OutputError("cannot create output directory " + dir.string() + ": " + ec.message());
-  write_file(dir / "resolved.yaml", to_yaml(spec));
+  write_file_checked(dir / "resolved.yaml", to_yaml(spec));
 }
 
-RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log,
-                            const std::atomic<bool>* stop) {
+RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log) {
   const auto wall0 = std::chrono::steady_clock::now();
   const Model model = compile(spec);  // throws InputError
-  const fs::path dir(opts.out_dir);
-  write_resolved(spec, dir);
+  OutputDirectory dir(opts.out_dir, opts.force);  // lock, refuse-or-force, staging (io/output_directory.hpp)
+  write_file_checked(dir.staging() / "resolved.yaml", to_yaml(spec), (fs::path(dir.display()) / "resolved.yaml").string());
   Data data = make_data(model);
-  RunDirectoryWriter writer(spec, dir, wall0);
+  RunDirectoryWriter writer(spec, dir.staging(), wall0, dir.display());
   RunObserver* observers[] = {&writer};
   RunControl control;
-  control.stop = stop;
+  control.stop = opts.stop;
   bool printed = false;
   if (opts.progress)
     control.progress = [&](double t, double t_end) {
@@ -305,6 +272,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
     };
   const RunSummary s = run(model, data, observers, control);
   if (printed) log << "\n";
+  dir.publish();  // the whole run appears at once as opts.out_dir
 
   RunOutcome out;
   out.status = s.status;

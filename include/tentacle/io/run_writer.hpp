@@ -21,6 +21,13 @@
 ///
 /// The writer is one observer of the run loop (RunDirectoryWriter below); run_to_directory is compile() +
 /// make_data() + sim::run() with it.
+///
+/// Output safety (io/output_directory.hpp, docs/outputs_safety.md): run_to_directory writes the files into a
+/// staging directory beside DIR and publishes it as DIR by a rename after summary.json, so DIR never holds a
+/// half-written run; a lock beside DIR refuses a second run on it; an earlier run in DIR is refused unless
+/// `force`; every write is checked (a failure throws OutputError, nothing is published, DIR stays as it was).
+/// When `stop` becomes true the run ends at the next step boundary with status `interrupted`, its rows whole,
+/// t_end the time reached, and is published like any other.
 
 #include <atomic>
 #include <chrono>
@@ -31,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "tentacle/io/output_error.hpp"
 #include "tentacle/scenario/scenario_spec.hpp"
 #include "tentacle/sim/observer.hpp"
 #include "tentacle/sim/simulation.hpp"
@@ -40,6 +48,8 @@ namespace tentacle {
 struct RunOptions {
   std::string out_dir = "tentacle-out";
   bool progress = true;   ///< a progress line on stderr for runs longer than about two seconds
+  bool force = false;     ///< replace an earlier run in out_dir (else refused: OutputError)
+  const std::atomic<bool>* stop = nullptr;  ///< checked before every step: true ends the run as interrupted
 };
 
 struct RunOutcome {
@@ -52,19 +62,16 @@ struct RunOutcome {
   std::vector<std::string> warnings;  ///< runtime warnings that occurred (summary.json "warnings" messages)
 };
 
-/// DIR (or a file in it) cannot be created or written: a usage problem (exit code 2), not a numerical one.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// The observer that writes DIR's timeseries.csv, shapes.csv and summary.json (resolved.yaml is written by
 /// write_resolved). Opens its files in on_start, writes rows in on_step, the summary in on_finish. Throws
 /// OutputError when a file cannot be written. `started` is the wall time summary.json's wall_seconds counts from.
 class RunDirectoryWriter final : public RunObserver {
  public:
+  /// Writes into `dir`; messages name the files `display`/NAME (default: dir itself; run_to_directory writes
+  /// into its staging directory and names the files by the published DIR).
   RunDirectoryWriter(const ScenarioSpec& spec, std::filesystem::path dir,
-                     std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now());
+                     std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now(),
+                     std::string display = {});
   ~RunDirectoryWriter() override;
   RunDirectoryWriter(const RunDirectoryWriter&) = delete;
   RunDirectoryWriter& operator=(const RunDirectoryWriter&) = delete;
@@ -81,8 +88,7 @@ class RunDirectoryWriter final : public RunObserver {
 void write_resolved(const ScenarioSpec& spec, const std::filesystem::path& dir);
 
 /// Compiles, runs and writes DIR. Throws InputError for invalid input (exit code 2 is the caller's) and
-/// OutputError when DIR cannot be written. `stop` (may be null): a stop request, see sim/run.hpp.
-RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log,
-                            const std::atomic<bool>* stop = nullptr);
+/// OutputError (io/output_error.hpp) when DIR is refused or cannot be written; then nothing is published.
+RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log);
 
 }  // namespace tentacle
