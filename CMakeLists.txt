@@ -6,6 +6,7 @@ option(TENTACLE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TENTACLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TENTACLE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TENTACLE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(TENTACLE_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -68,6 +69,9 @@ if(TENTACLE_BUILD_TESTS)
 endif()
 if(TENTACLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(TENTACLE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install rules and package config ----------------------------------------------------------

@@ -50,4 +50,5 @@ phases:
 output:
   sample_every: 1.0e-3
   snapshots: [0.0, 0.05, 0.1, 0.2, 0.4, 0.8, 1.5, 4.0]
-  cylinder_radius: 0.1
+world:
+  cylinder: {radius: 0.1}   # figures only: the cylinder the coil wraps around, m

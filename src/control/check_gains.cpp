@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "certificate_internal.hpp"
+#include "tentacle/scenario/validate.hpp"
 
 namespace tentacle {
 
@@ -14,13 +15,6 @@ namespace {
 
 void need(Diagnostics& d, const std::string& field, double v, bool strict) {
   internal::require_number(d, field, v, strict);
-}
-
-void check_params(Diagnostics& d, const ChannelParams& p, const std::string& path) {
-  need(d, path + ".I_rho", p.I_rho, true);
-  need(d, path + ".EI", p.EI, true);
-  need(d, path + ".b", p.b, false);
-  need(d, path + ".c", p.c, false);
 }
 
 // Segment end points s_1 < ... < s_K (plant.segments, or {l}); problems go to d.
@@ -58,13 +52,20 @@ double moving_length(const std::vector<double>& ends, const std::vector<int>& lo
 }  // namespace
 
 std::vector<CertificateTarget> certificate_targets(const ScenarioSpec& spec, std::vector<std::string>* notes) {
+  // The scenario's own rules, once (scenario/validate.hpp), not a second copy of them here; a spec
+  // without phases is checked with its implicit phase (the scenario-level controller).
+  {
+    ScenarioSpec checked = spec;
+    if (checked.phases.empty()) {
+      checked.phases.emplace_back();
+      checked.phases[0].name = "main";
+      checked.phases[0].controller = spec.controller;
+    }
+    if (Diagnostics v = validate(checked); !v.ok()) throw InputError(v);
+  }
   Diagnostics d;
   const PlantSpec& plant = spec.plant;
-  if (plant.c_sign != 1 && plant.c_sign != -1) d.add("plant.c_sign", std::to_string(plant.c_sign), "must be +1 or -1");
-  if (plant.dimension != 2 && plant.dimension != 3) d.add("plant.dimension", std::to_string(plant.dimension), "must be 2 or 3");
   const int n_channels = plant.dimension == 3 ? 2 : 1;
-  check_params(d, plant.theta, "plant.theta");
-  if (n_channels == 2) check_params(d, plant.q, "plant.q");
 
   std::vector<PhaseSpec> phases = spec.phases;
   std::string prefix = "phases";

@@ -1,6 +1,7 @@
 // `--set path=value` overrides, applied to the YAML tree before it is read. Paths are checked
 // against the key tree of spec_fields.hpp, so a typo is reported with the nearest key.
 #include <cctype>
+#include <limits>
 #include <optional>
 
 #include "yaml_detail.hpp"
@@ -10,7 +11,8 @@ namespace {
 
 struct Segment {
   std::string key;
-  std::optional<std::size_t> index;  // phases[1] -> 1
+  std::optional<std::size_t> index;  // phases[1] -> 1; an index too large for size_t saturates to SIZE_MAX
+  std::string index_text;            // the digits as given
 };
 
 std::string trim(std::string_view s) {
@@ -32,11 +34,14 @@ std::optional<std::vector<Segment>> parse_path(const std::string& path) {
       const std::size_t close = path.find(']', i);
       if (close == std::string::npos || close == i + 1) return std::nullopt;
       std::size_t idx = 0;
+      constexpr std::size_t kMax = std::numeric_limits<std::size_t>::max();
       for (std::size_t k = i + 1; k < close; ++k) {
         if (!std::isdigit(static_cast<unsigned char>(path[k]))) return std::nullopt;
-        idx = idx * 10 + static_cast<std::size_t>(path[k] - '0');
+        const auto digit = static_cast<std::size_t>(path[k] - '0');
+        idx = idx > (kMax - digit) / 10 ? kMax : idx * 10 + digit;  // saturates: out of range, never a wrap
       }
       seg.index = idx;
+      seg.index_text = path.substr(i + 1, close - i - 1);
       i = close + 1;
     }
     out.push_back(std::move(seg));
@@ -62,7 +67,7 @@ void apply_one(YAML::Node& root, const std::string& text, Diagnostics& d) {
   YAML::Node value;
   try {
     value = YAML::Load(value_text);
-  } catch (const YAML::ParserException& ex) {
+  } catch (const YAML::Exception& ex) {
     return d.add("--set " + path, value_text, "the value is not valid YAML (" + ex.msg + ")");
   }
   const auto segments = parse_path(path);
@@ -79,7 +84,10 @@ void apply_one(YAML::Node& root, const std::string& text, Diagnostics& d) {
     const Schema::Entry* entry = schema->find(seg.key);
     if (!here.empty()) here += '.';
     here += seg.key;
-    if (entry == nullptr) return d.add("--set " + here, "", unknown_key_rule(seg.key, schema->keys()));
+    if (entry == nullptr) {
+      const std::string moved = moved_key_rule(here);
+      return d.add("--set " + here, "", moved.empty() ? unknown_key_rule(seg.key, schema->keys()) : moved);
+    }
     if (seg.index) {
       if (entry->kind != Schema::Kind::kList) return d.add("--set " + here, "", "is not a list: it takes no index");
       if (!cur[seg.key].IsDefined() && seg.key == "phases") cur[seg.key] = implicit_phases();
@@ -87,7 +95,7 @@ void apply_one(YAML::Node& root, const std::string& text, Diagnostics& d) {
       if (!list.IsSequence()) return d.add("--set " + here, node_text(list), "is not a list in the scenario");
       const std::size_t n = list.size();
       here += '[';
-      here += std::to_string(*seg.index);
+      here += seg.index_text;
       here += ']';
       if (*seg.index >= n)
         return d.add("--set " + here, "",

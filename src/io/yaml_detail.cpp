@@ -9,12 +9,22 @@ namespace tentacle::yaml_detail {
 
 std::string node_text(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "null";
-  if (node.IsScalar()) return node.Scalar();
-  YAML::Emitter out;
-  out.SetMapFormat(YAML::Flow);
-  out.SetSeqFormat(YAML::Flow);
-  out << node;
-  return out.c_str();
+  std::string text;
+  if (node.IsScalar()) {
+    text = node.Scalar();
+  } else {
+    YAML::Emitter out;
+    out.SetMapFormat(YAML::Flow);
+    out.SetSeqFormat(YAML::Flow);
+    out << node;
+    text = out.c_str();
+  }
+  // a message names the value, it does not repeat a huge one; cut at a UTF-8 character boundary
+  constexpr std::size_t kMaxText = 120;
+  if (text.size() <= kMaxText) return text;
+  std::size_t cut = kMaxText;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "... (" + std::to_string(text.size()) + " characters)";
 }
 
 namespace {
@@ -55,6 +65,19 @@ std::string unknown_key_rule(std::string_view key, const std::vector<std::string
   std::string list;
   for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
   return "unknown key (known keys: " + list + ")";
+}
+
+std::string moved_key_rule(std::string_view dotted_path) {
+  struct Moved {
+    std::string_view old_path, new_path, example;
+  };
+  static constexpr Moved moved[] = {
+      {"output.cylinder_radius", "world.cylinder.radius", "world: {cylinder: {radius: 0.1}}"},
+  };
+  for (const auto& m : moved)
+    if (m.old_path == dotted_path)
+      return "this key moved: use " + std::string(m.new_path) + " (" + std::string(m.example) + ")";
+  return "";
 }
 
 const Schema::Entry* Schema::find(std::string_view key) const {
@@ -106,18 +129,20 @@ const Schema& scenario_schema() {
   return *schema;
 }
 
-YAML::Node merge_maps(const YAML::Node& base, const YAML::Node& over) {
+YAML::Node merge_maps(const YAML::Node& base, const YAML::Node& over, const Schema& schema) {
+  // Only the schema's keys are looked up (a fixed number of map lookups per level), and leaves are
+  // shared, not cloned: linear in the input, and an alias is never expanded.
   YAML::Node out(YAML::NodeType::Map);
-  if (base.IsDefined() && base.IsMap())
-    for (const auto& kv : base) out[kv.first.Scalar()] = YAML::Clone(kv.second);
-  if (!over.IsDefined() || !over.IsMap()) return out;
-  for (const auto& kv : over) {
-    const std::string key = kv.first.Scalar();
-    const YAML::Node old = out[key];
-    if (old.IsMap() && kv.second.IsMap())
-      out[key] = merge_maps(old, kv.second);
-    else
-      out[key] = YAML::Clone(kv.second);
+  const bool base_map = base.IsDefined() && base.IsMap(), over_map = over.IsDefined() && over.IsMap();
+  for (const Schema::Entry& e : schema.entries) {
+    const YAML::Node b = base_map ? base[e.key] : YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node o = over_map ? over[e.key] : YAML::Node(YAML::NodeType::Undefined);
+    if (e.kind == Schema::Kind::kSection && e.sub && o.IsDefined() && o.IsMap())
+      out[e.key] = merge_maps(b, o, *e.sub);
+    else if (o.IsDefined())
+      out[e.key] = o;
+    else if (b.IsDefined())
+      out[e.key] = b;
   }
   return out;
 }

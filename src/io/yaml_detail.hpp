@@ -13,11 +13,16 @@
 
 namespace tentacle::yaml_detail {
 
-// The value as it appears in the file: a scalar's text, "null", or a flow rendering of a collection.
+// The value as it appears in the file: a scalar's text, "null", or a flow rendering of a collection;
+// cut after 120 characters ("... (N characters)").
 std::string node_text(const YAML::Node& node);
 
 // "unknown key (did you mean 'EI'?)", or "unknown key (known keys: a, b, ...)" when nothing is close.
 std::string unknown_key_rule(std::string_view key, const std::vector<std::string>& known);
+
+// A key that the schema moved (`output.cylinder_radius`): the rule naming its new place
+// ("moved: use world.cylinder.radius ..."), or "" for any other path. `dotted_path` has no indices.
+std::string moved_key_rule(std::string_view dotted_path);
 
 // The key tree of a scenario file, built from spec_fields.hpp: which keys exist at each level and
 // whether each is a leaf value, a nested map (section) or a list of maps (phases).
@@ -34,9 +39,11 @@ struct Schema {
 };
 const Schema& scenario_schema();
 
-// base with over merged on top, key by key; nested maps merge recursively, anything else in over
-// replaces. Non-map (or undefined) arguments count as empty maps. Returns a fresh tree (no aliasing).
-YAML::Node merge_maps(const YAML::Node& base, const YAML::Node& over);
+// base with over merged on top, for the keys of `schema` only (other keys are dropped: the caller
+// reports them on the originals); nested sections merge recursively, anything else in over
+// replaces. Non-map (or undefined) arguments count as empty maps. Leaves are shared with the inputs
+// (not cloned), so the cost is a fixed number of lookups per schema key, whatever the input holds.
+YAML::Node merge_maps(const YAML::Node& base, const YAML::Node& over, const Schema& schema);
 
 // Applies `path=value` overrides to the tree (creating a map root if needed); problems to diags.
 void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides, Diagnostics& diags);

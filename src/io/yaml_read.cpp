@@ -43,7 +43,16 @@ std::optional<I> parse_integer(const std::string& text) {
 
 // ---- one leaf: each returns false (after reporting) when the node is rejected ----
 
+// A quoted scalar ("1.5", 'true') is a string in YAML, whatever its text: never a number or a bool.
+bool quoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
+
+bool reject_quoted(const YAML::Node& n, const std::string& path, const char* what, Diagnostics& d) {
+  d.add(path, "\"" + node_text(n) + "\"", std::string("must be ") + what + " (a quoted value is a string)");
+  return false;
+}
+
 bool read_leaf(const YAML::Node& n, const std::string& path, double& x, Diagnostics& d) {
+  if (quoted(n)) return reject_quoted(n, path, "a number", d);
   const auto v = n.IsScalar() ? parse_double(n.Scalar()) : std::nullopt;
   if (!v) return d.add(path, node_text(n), "must be a number"), false;
   if (!std::isfinite(*v)) return d.add(path, node_text(n), "must be finite"), false;
@@ -52,6 +61,7 @@ bool read_leaf(const YAML::Node& n, const std::string& path, double& x, Diagnost
 }
 
 bool read_leaf(const YAML::Node& n, const std::string& path, int& x, Diagnostics& d) {
+  if (quoted(n)) return reject_quoted(n, path, "an integer", d);
   const auto v = n.IsScalar() ? parse_integer<int>(n.Scalar()) : std::nullopt;
   if (!v) return d.add(path, node_text(n), "must be an integer"), false;
   x = *v;
@@ -59,6 +69,7 @@ bool read_leaf(const YAML::Node& n, const std::string& path, int& x, Diagnostics
 }
 
 bool read_leaf(const YAML::Node& n, const std::string& path, unsigned long long& x, Diagnostics& d) {
+  if (quoted(n)) return reject_quoted(n, path, "an unsigned integer", d);
   const auto v = n.IsScalar() ? parse_integer<unsigned long long>(n.Scalar()) : std::nullopt;
   if (!v) return d.add(path, node_text(n), "must be an unsigned integer"), false;
   x = *v;
@@ -67,6 +78,7 @@ bool read_leaf(const YAML::Node& n, const std::string& path, unsigned long long&
 
 bool read_leaf(const YAML::Node& n, const std::string& path, bool& x, Diagnostics& d) {
   static const std::set<std::string> yes{"true", "True", "TRUE"}, no{"false", "False", "FALSE"};
+  if (quoted(n)) return reject_quoted(n, path, "true or false", d);
   if (n.IsScalar() && yes.count(n.Scalar())) return x = true, true;
   if (n.IsScalar() && no.count(n.Scalar())) return x = false, true;
   return d.add(path, node_text(n), "must be true or false"), false;
@@ -103,7 +115,7 @@ bool read_leaf(const YAML::Node& n, const std::string& path, std::vector<T>& x, 
 
 // Channels: [theta, q], or one number for both.
 bool read_leaf(const YAML::Node& n, const std::string& path, Channels& x, Diagnostics& d) {
-  if (n.IsScalar() && parse_double(n.Scalar())) {
+  if (n.IsScalar() && (quoted(n) || parse_double(n.Scalar()))) {
     double v = 0.0;
     if (!read_leaf(n, path, v, d)) return false;  // non-finite
     x = {v, v};
@@ -144,7 +156,9 @@ class Reader {
     const YAML::Node n = take(key);
     if (!n) return;
     if (!n.IsSequence()) return d_.add(path(key), node_text(n), "must be a list of phase maps");
-    const YAML::Node base = map_["controller"];
+    // the scenario-level controller, restricted to its schema keys once (linear however many phases)
+    const Schema& schema = *scenario_schema().find("controller")->sub;
+    const YAML::Node base = merge_maps(map_["controller"], YAML::Node(YAML::NodeType::Undefined), schema);
     phases.assign(n.size(), PhaseSpec{});
     for (std::size_t i = 0; i < n.size(); ++i)
       read_map(n[i], path(key) + "[" + std::to_string(i) + "]", phases[i], d_, &base);
@@ -181,7 +195,8 @@ class Reader {
       ControllerSpec scratch;
       read_map(over, path(key), scratch, d_);
     }
-    const YAML::Node merged = merge_maps(*controller_base_, over ? over : YAML::Node());
+    const Schema& schema = *scenario_schema().find("controller")->sub;
+    const YAML::Node merged = merge_maps(*controller_base_, over ? over : YAML::Node(), schema);
     Diagnostics inherited;
     read_map(merged, "controller", c, inherited);
   }
@@ -191,8 +206,10 @@ class Reader {
     std::set<std::string> seen;
     for (const auto& kv : map_) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : node_text(kv.first);
-      if (std::find(known_.begin(), known_.end(), key) == known_.end())
-        d_.add(path(key), "", unknown_key_rule(key, known_));
+      if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
+        const std::string moved = moved_key_rule(path(key));
+        d_.add(path(key), "", moved.empty() ? unknown_key_rule(key, known_) : moved);
+      }
       else if (!seen.insert(key).second)
         d_.add(path(key), "", "duplicate key (only the first value is read)");
     }
@@ -209,17 +226,17 @@ class Reader {
 
 ScenarioSpec read_spec(const YAML::Node& root, Diagnostics& diags) {
   ScenarioSpec spec;
-  if (!root.IsMap() && !root.IsNull()) {
+  if (!root.IsMap() && !root.IsNull())  // one message; the spec keeps its defaults (and the implicit phase)
     diags.add("yaml", "", "the document must be a map of sections (plant, controller, phases, ...)");
-    return spec;
-  }
-  Reader::read_map(root, "", spec, diags);
+  else
+    Reader::read_map(root, "", spec, diags);
   if (!root.IsMap() || !root["phases"]) {
     PhaseSpec main;
     main.name = "main";
     main.controller = spec.controller;
     spec.phases = {main};
   }
+  spec.output.cylinder_radius = spec.world.cylinder.radius;  // the summary writer's copy (scenario_spec.hpp)
   return spec;
 }
 

@@ -1,5 +1,6 @@
 // The resolved scenario as YAML: one visitor of spec_fields.hpp over a yaml-cpp emitter.
 #include <cmath>
+#include <string_view>
 
 #include "tentacle/io/scenario_yaml.hpp"
 #include "tentacle/scenario/enum_names.hpp"
@@ -9,11 +10,28 @@
 namespace tentacle {
 namespace {
 
-// Shortest round-trip text; non-finite values in YAML's spelling (the reader rejects them).
+// Shortest round-trip text, spelled so that every YAML reader takes it as a float: YAML 1.1 readers
+// (PyYAML) need a '.' in the mantissa and a signed exponent, so 4e-04 is written 4.0e-04 and 96 as
+// 96.0 (to_chars always signs the exponent). Non-finite values in YAML's spelling (the reader rejects them).
 std::string yaml_number(double x) {
   if (std::isnan(x)) return ".nan";
   if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
-  return format_number(x);
+  std::string t = format_number(x);
+  if (t.find('.') != std::string::npos) return t;
+  const std::size_t e = t.find('e');
+  if (e == std::string::npos) return t + ".0";
+  return t.insert(e, ".0");
+}
+
+// Enum names that a YAML 1.1 reader would take as a bool or null if written plain (`gravity: off`
+// reads as False in PyYAML): written quoted, which every reader (ours too) reads as the string.
+bool needs_quotes(std::string_view word) {
+  static constexpr std::string_view special[] = {
+      "y", "Y", "yes", "Yes", "YES", "n", "N", "no", "No", "NO", "true", "True", "TRUE", "false", "False",
+      "FALSE", "on", "On", "ON", "off", "Off", "OFF", "null", "Null", "NULL", "~", ""};
+  for (std::string_view w : special)
+    if (w == word) return true;
+  return false;
 }
 
 class Writer {
@@ -27,7 +45,11 @@ class Writer {
   void value(std::string_view key, const std::string& x) { key_(key) << YAML::DoubleQuoted << x; }
   template <NamedEnum E>
   void value(std::string_view key, E x) {
-    key_(key) << std::string(enum_name(x));
+    const std::string name(enum_name(x));
+    if (needs_quotes(name))
+      key_(key) << YAML::DoubleQuoted << name;
+    else
+      key_(key) << name;
   }
   void value(std::string_view key, const Channels& x) { flow_list(key, x); }
   void value(std::string_view key, const std::vector<double>& x) { flow_list(key, x); }

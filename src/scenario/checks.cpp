@@ -62,17 +62,62 @@ bool increasing(Diagnostics& d, const std::string& field, const std::vector<doub
   return true;
 }
 
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t len = 0;
+    unsigned long cp = 0;
+    if (c < 0x80) len = 1, cp = c;
+    else if ((c & 0xE0) == 0xC0) len = 2, cp = c & 0x1F;
+    else if ((c & 0xF0) == 0xE0) len = 3, cp = c & 0x0F;
+    else if ((c & 0xF8) == 0xF0) len = 4, cp = c & 0x07;
+    else return false;
+    if (i + len > s.size()) return false;
+    for (std::size_t k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + k]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    static constexpr unsigned long min_of_len[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_of_len[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;  // overlong, surrogate
+    i += len;
+  }
+  return true;
+}
+
+std::string escaped_text(std::string_view s) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7F) {
+      out += ch;
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+    if (out.size() > 120) return out + "...";
+  }
+  return out;
+}
+
 namespace {
 
-// Visitor of spec_fields.hpp: reports every non-finite double under its file path.
+// Visitor of spec_fields.hpp: reports every non-finite or out-of-range double and every string that
+// is not UTF-8, under its file path.
 class FiniteSweep {
  public:
   FiniteSweep(Diagnostics& d, std::string prefix) : d_(d), prefix_(std::move(prefix)) {}
   void value(std::string_view key, double x) { check(path(key), x); }
   void value(std::string_view key, const Channels& x) { each(key, x); }
   void value(std::string_view key, const std::vector<double>& x) { each(key, x); }
+  void value(std::string_view key, const std::string& x) {
+    if (!valid_utf8(x)) d_.add(path(key), escaped_text(x), "must be valid UTF-8 text");
+  }
   template <class T>
-  void value(std::string_view, const T&) {}  // ints, strings, enums, bools: nothing to check
+  void value(std::string_view, const T&) {}  // ints, enums, bools: nothing to check
   template <class S>
   void section(std::string_view key, const S& sub) {
     FiniteSweep child(d_, path(key));
@@ -96,7 +141,12 @@ class FiniteSweep {
     for (std::size_t i = 0; i < values.size(); ++i) check(indexed(key, i), values[i]);
   }
   void check(const std::string& field, double x) {
-    if (!std::isfinite(x)) d_.add(field, format_number(x), "must be finite");
+    if (!std::isfinite(x))
+      d_.add(field, format_number(x), "must be finite");
+    else if (x != 0 && !(std::abs(x) >= kMinMagnitude && std::abs(x) <= kMaxMagnitude))
+      d_.add(field, format_number(x),
+             "must be 0 or of magnitude in [1e-30, 1e+30] (beyond, the model's products of such numbers "
+             "overflow or underflow)");
   }
   Diagnostics& d_;
   std::string prefix_;

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
 #include <set>
 
 #include "checks.hpp"
@@ -68,13 +71,29 @@ void check_segments(Diagnostics& d, const Context& c, const PlantSpec& p) {
   }
 }
 
+// Normalising the direction divides by its norm: a squared norm that overflows or underflows would
+// silently turn gravity off or into NaN (plant/chain/chain_from_spec.cpp normalises it).
+void check_gravity_direction(Diagnostics& d, const std::vector<double>& g) {
+  if (g.size() != 3 || !std::all_of(g.begin(), g.end(), [](double x) { return std::isfinite(x); })) return;
+  const double n2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  if (n2 != 0.0 && !(std::isfinite(n2) && n2 >= std::numeric_limits<double>::min()))
+    d.add("plant.chain.gravity_direction", list_text(g),
+          "its squared norm " + std::string(std::isfinite(n2) ? "underflows" : "overflows") +
+              ", so normalising it loses the direction (scale it towards 1)");
+}
+
 void check_plant(Diagnostics& d, const Context& c) {
   const PlantSpec& p = c.spec.plant;
   if (p.kind == PlantKind::kChain) {
-    // the chain's own rules (plant/chain/chain_model.hpp), once its pose vectors are usable
+    // the chain's own rules (plant/chain/chain_model.hpp), once its pose vectors are usable and its size bounded
     const Diagnostics pose = validate_chain_pose(p);
     d.append(pose);
-    if (pose.ok() && c.l_ok && !p.segments.empty()) d.append(validate_chain(p.chain, chain_geometry(p)));
+    const bool links_ok = p.chain.links < 0 || static_cast<unsigned long long>(p.chain.links) <= c.spec.limits.max_links;
+    if (!links_ok)
+      d.add("plant.chain.links", std::to_string(p.chain.links),
+            "must be <= limits.max_links = " + std::to_string(c.spec.limits.max_links));
+    check_gravity_direction(d, p.chain.gravity_direction);
+    if (pose.ok() && links_ok && c.l_ok && !p.segments.empty()) d.append(validate_chain(p.chain, chain_geometry(p)));
     if (p.chain.links != p.vertebrae)
       d.add("plant.vertebrae", std::to_string(p.vertebrae),
             "must equal plant.chain.links = " + std::to_string(p.chain.links) + " (one vertebra per rigid link)");
@@ -87,7 +106,9 @@ void check_plant(Diagnostics& d, const Context& c) {
   non_negative(d, "plant.rho_b", p.rho_b);
   non_negative(d, "plant.g", p.g);
   non_negative(d, "plant.area", p.area);
-  if (p.nodes < 8 || p.nodes > 100000) d.add("plant.nodes", std::to_string(p.nodes), "must be in [8, 100000]");
+  if (p.nodes < 8 || static_cast<unsigned long long>(p.nodes) > c.spec.limits.max_nodes)
+    d.add("plant.nodes", std::to_string(p.nodes),
+          "must be in [8, " + std::to_string(c.spec.limits.max_nodes) + "] (the upper bound is limits.max_nodes)");
   if (p.vertebrae < 1) d.add("plant.vertebrae", std::to_string(p.vertebrae), "must be >= 1");
   check_segments(d, c, p);
   const InitialShapeSpec& ini = p.initial;
@@ -114,13 +135,24 @@ void check_sensors(Diagnostics& d, const Context& c) {
   const AngleNetworkSpec& a = c.spec.sensors.angle_network;
   const std::string an = "sensors.angle_network";
   const auto& xi = a.positions;
-  if (xi.empty()) d.add(an + ".positions", "[]", "must list at least one sensor position");
-  for (std::size_t i = 0; i < xi.size() && c.l_ok; ++i)
+  // a disabled network is not compiled: its positions and width are not checked
+  if (a.enabled && xi.empty()) d.add(an + ".positions", "[]", "must list at least one sensor position");
+  if (a.enabled && xi.size() > c.spec.limits.max_sensors)
+    d.add(an + ".positions", std::to_string(xi.size()) + " positions",
+          "must list at most limits.max_sensors = " + std::to_string(c.spec.limits.max_sensors));
+  for (std::size_t i = 0; i < xi.size() && c.l_ok && a.enabled; ++i)
     if (std::isfinite(xi[i]) && (xi[i] < 0 || xi[i] > c.l))
       d.add(an + ".positions[" + std::to_string(i) + "]", format_number(xi[i]),
             "must be in " + fmt_interval(0, c.l) + " (plant.length)");
-  checks::increasing(d, an + ".positions", xi);
-  const bool w_ok = positive(d, an + ".width", a.width);
+  if (a.enabled) checks::increasing(d, an + ".positions", xi);
+  const bool w_ok = a.enabled && positive(d, an + ".width", a.width);
+  // Lambda = pi^2 / width^2 (3.11) must be a normal positive number, as the certificates and laws use it
+  if (w_ok) {
+    const double Lambda = std::numbers::pi * std::numbers::pi / (a.width * a.width);
+    if (!(std::isfinite(Lambda) && Lambda >= std::numeric_limits<double>::min()))
+      d.add(an + ".width", format_number(a.width),
+            "gives Lambda = pi^2 / width^2 = " + format_number(Lambda) + ", not a usable positive number");
+  }
   // (4.2) divides by chi(l): some cosine support |s - xi_i| < w/2 must contain the tip (spec §4.1).
   const bool finite = std::all_of(xi.begin(), xi.end(), [](double x) { return std::isfinite(x); });
   const bool reaches = std::any_of(xi.begin(), xi.end(), [&](double x) { return std::abs(c.l - x) < a.width / 2; });
@@ -257,7 +289,7 @@ void check_output(Diagnostics& d, const Context& c) {
   if (non_negative(d, "output.sample_every", o.sample_every) && o.sample_every > 0)
     multiple_of_dt(d, "output.sample_every", o.sample_every, c.dt, c.dt_ok, 1);
   non_negative(d, "output.snapshot_every", o.snapshot_every);
-  non_negative(d, "output.cylinder_radius", o.cylinder_radius);
+  non_negative(d, "world.cylinder.radius", c.spec.world.cylinder.radius);
   double total = 0.0;
   for (const auto& ph : c.spec.phases) total += ph.duration;
   if (!std::isfinite(total)) return;
@@ -267,13 +299,131 @@ void check_output(Diagnostics& d, const Context& c) {
             "must be in " + fmt_interval(0, total) + " (the total duration of the phases, s)");
 }
 
+// ---- bounded runs (docs/input_limits.md): sizes computed in double, compared before any integer conversion ----
+
+// x / dt in steps, when both are usable (dt > 0, x >= 0, both inside the magnitude bounds); else
+// nullopt (other rules report them).
+std::optional<double> steps_of(double x, const Context& c) {
+  if (!c.dt_ok || !std::isfinite(x) || x < 0 || (x != 0 && (x < checks::kMinMagnitude || x > checks::kMaxMagnitude)))
+    return std::nullopt;
+  return std::round(x / c.dt);
+}
+
+std::string count_text(double n) {
+  return n < 1e15 ? std::to_string(static_cast<unsigned long long>(n)) : format_number(n);
+}
+
+void check_limits(Diagnostics& d, const Context& c) {
+  const LimitsSpec& L = c.spec.limits;
+  constexpr unsigned long long kExact = 1ULL << 53;  // counts are computed in double: exact below 2^53
+  const std::pair<const char*, unsigned long long> limits[] = {
+      {"max_steps", L.max_steps}, {"max_rows", L.max_rows}, {"max_snapshot_rows", L.max_snapshot_rows},
+      {"max_nodes", L.max_nodes}, {"max_links", L.max_links}, {"max_phases", L.max_phases},
+      {"max_sensors", L.max_sensors}, {"max_sensor_weights", L.max_sensor_weights}};
+  bool ok = true;
+  for (const auto& [key, v] : limits)
+    if (v < 1 || v > kExact) {
+      d.add(std::string("limits.") + key, std::to_string(v), "must be in [1, 2^53 = " + std::to_string(kExact) + "]");
+      ok = false;
+    }
+  if (!ok) return;
+  const auto max_steps = static_cast<double>(L.max_steps);
+  // a period in steps becomes an int counter in the run: bounded by max_steps and by 2^31 - 1
+  const double max_period = std::min(max_steps, static_cast<double>(std::numeric_limits<int>::max()));
+  auto period = [&](const std::string& field, double x) {
+    const auto k = steps_of(x, c);
+    if (k && *k > max_period)
+      d.add(field, format_number(x),
+            "is " + count_text(*k) + " steps of integrator.dt = " + format_number(c.dt) + ", above " +
+                (max_period < max_steps ? std::string("2^31 - 1") : "limits.max_steps = " + std::to_string(L.max_steps)));
+  };
+
+  const auto& phases = c.spec.phases;
+  if (phases.size() > L.max_phases)
+    d.add("phases", std::to_string(phases.size()) + " phases",
+          "must list at most limits.max_phases = " + std::to_string(L.max_phases));
+  double total = 0.0;  // steps, each phase's count checked first, so the sum stays exact
+  bool total_ok = c.dt_ok;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const auto k = steps_of(phases[i].duration, c);
+    if (!k) {
+      total_ok = false;
+      continue;
+    }
+    if (*k > max_steps) {
+      d.add("phases[" + std::to_string(i) + "].duration", format_number(phases[i].duration),
+            "takes " + count_text(*k) + " steps of integrator.dt = " + format_number(c.dt) +
+                ", above limits.max_steps = " + std::to_string(L.max_steps));
+      total_ok = false;
+      continue;
+    }
+    total += *k;
+    const std::string pc = "phases[" + std::to_string(i) + "].controller";
+    if (phases[i].controller.timing == ControlTiming::kSampled && std::isfinite(phases[i].controller.rate_hz) &&
+        phases[i].controller.rate_hz > 0)
+      period(pc + ".rate_hz", 1.0 / phases[i].controller.rate_hz);
+  }
+  if (total_ok && total > max_steps)
+    d.add("phases", count_text(total) + " steps",
+          "the phases take " + count_text(total) + " steps of integrator.dt = " + format_number(c.dt) +
+              " in all, above limits.max_steps = " + std::to_string(L.max_steps));
+  total_ok = total_ok && total <= max_steps;
+
+  const SensorsSpec& s = c.spec.sensors;
+  const std::pair<std::string, const SamplingSpec*> samplings[] = {
+      {"sensors.angle_network.sampling", &s.angle_network.sampling},
+      {"sensors.tip_curvature.sampling", &s.tip_curvature.sampling},
+      {"sensors.film.sampling", &s.film.sampling}};
+  for (const auto& [prefix, sp] : samplings) {
+    if (std::isfinite(sp->rate_hz) && sp->rate_hz > 0) period(prefix + ".rate_hz", 1.0 / sp->rate_hz);
+    period(prefix + ".delay", sp->delay);
+  }
+
+  const OutputSpec& o = c.spec.output;
+  period("output.sample_every", o.sample_every);
+  period("output.snapshot_every", o.snapshot_every);
+  if (!total_ok) return;
+  // timeseries.csv: row 0, every `every` steps, and the last step
+  const auto every = steps_of(o.sample_every, c);
+  if (every && *every <= max_period) {
+    const double rows = std::floor(total / std::max(1.0, *every)) + 2;
+    if (rows > static_cast<double>(L.max_rows))
+      d.add("output.sample_every", format_number(o.sample_every),
+            "records " + count_text(rows) + " rows of timeseries.csv, above limits.max_rows = " +
+                std::to_string(L.max_rows) + " (raise output.sample_every or the limit)");
+  }
+  // shapes.csv: one row per node (or link end) per snapshot
+  const auto snap = steps_of(o.snapshot_every, c);
+  if (snap && *snap <= max_period) {
+    double count = static_cast<double>(o.snapshots.size());
+    if (o.snapshot_every > 0) count += std::floor(total / std::max(1.0, *snap)) + 1;
+    const double per = static_cast<double>(std::max(c.spec.plant.nodes, c.spec.plant.chain.links)) + 1.0;
+    if (count * per > static_cast<double>(L.max_snapshot_rows))
+      d.add(o.snapshot_every > 0 ? "output.snapshot_every" : "output.snapshots",
+            o.snapshot_every > 0 ? format_number(o.snapshot_every) : std::to_string(o.snapshots.size()) + " snapshots",
+            "records " + count_text(count * per) + " rows of shapes.csv, above limits.max_snapshot_rows = " +
+                std::to_string(L.max_snapshot_rows));
+  }
+  // compiled sensor weights: phases x sensors x (nodes + 1)
+  if (s.angle_network.enabled && c.spec.plant.nodes > 0) {
+    const double weights = static_cast<double>(phases.size()) * static_cast<double>(s.angle_network.positions.size()) *
+                           (static_cast<double>(c.spec.plant.nodes) + 1.0);
+    if (weights > static_cast<double>(L.max_sensor_weights))
+      d.add("sensors.angle_network.positions", std::to_string(s.angle_network.positions.size()) + " positions",
+            "with " + std::to_string(phases.size()) + " phases and plant.nodes = " + std::to_string(c.spec.plant.nodes) +
+                " compiles " + count_text(weights) + " sensor weights, above limits.max_sensor_weights = " +
+                std::to_string(L.max_sensor_weights));
+  }
+}
+
 }  // namespace
 
 Diagnostics validate(const ScenarioSpec& spec) {
   Diagnostics d;
   checks::finite_sweep(d, spec);
-  const Context c{spec, spec.plant.length, std::isfinite(spec.plant.length) && spec.plant.length > 0,
-                  spec.integrator.dt, std::isfinite(spec.integrator.dt) && spec.integrator.dt > 0};
+  // usable: finite, > 0 and inside the magnitude bounds (else the sweep reported it, once)
+  const auto usable = [](double x) { return x >= checks::kMinMagnitude && x <= checks::kMaxMagnitude; };
+  const Context c{spec, spec.plant.length, usable(spec.plant.length), spec.integrator.dt, usable(spec.integrator.dt)};
   check_plant(d, c);
   positive(d, "integrator.dt", spec.integrator.dt);
   positive(d, "integrator.max_angle", spec.integrator.max_angle);
@@ -281,6 +431,7 @@ Diagnostics validate(const ScenarioSpec& spec) {
   check_controller(d, c, "controller", spec.controller);
   check_phases(d, c);
   check_output(d, c);
+  check_limits(d, c);
   return checks::drop_inherited(d);
 }
 

@@ -78,12 +78,13 @@ TEST(CertificateTargets, BadFieldsAreListedWithTheirScenarioPaths) {
     certificate_targets(s);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.diagnostics().to_string(),
-              "plant.c_sign = 2: must be +1 or -1\n"
-              "plant.theta.EI = -0.1: must be > 0\n"
-              "sensors.angle_network.width = 0: must be > 0\n"
-              "phases[0].controller.k2[0] = -1: must be >= 0\n"
-              "phases[3].locked[0] = 3: must be a segment index in 1..2\n");
+    // validate()'s messages (check_gains runs the scenario's rules, it has no copy of them)
+    const std::string got = e.diagnostics().to_string();
+    for (const char* line : {"plant.c_sign = 2: must be +1 or -1\n", "plant.theta.EI = -0.1: must be > 0\n",
+                             "sensors.angle_network.width = 0: must be > 0\n",
+                             "phases[0].controller.k2[0] = -1: must be >= 0\n",
+                             "phases[3].locked[0] = 3: must be a segment index in 1..2\n"})
+      EXPECT_NE(got.find(line), std::string::npos) << line << "in:\n" << got;
   }
 }
 

@@ -215,7 +215,7 @@ TEST(Validate, IntegerRanges) {
   EXPECT_EQ(problems(s),
             "plant.dimension = 1: must be 2 or 3\n"
             "plant.c_sign = 2: must be +1 or -1\n"
-            "plant.nodes = 100001: must be in [8, 100000]\n");
+            "plant.nodes = 100001: must be in [8, 100000] (the upper bound is limits.max_nodes)\n");
 }
 
 }  // namespace

@@ -9,8 +9,10 @@
 /// defaults and overwrites only what the file gives.
 ///
 /// **Values.**
-/// - numbers: YAML decimal numbers (`1.0e-3`, `-5.38`, `96`); integers where the field is an int;
-///   `seed` an unsigned integer. `.nan`, `.inf` and `-.inf` are rejected ("must be finite").
+/// - numbers: YAML decimal numbers (`1.0e-3`, `-5.38`, `96`), plain (a quoted `"1.5"` is a string and
+///   is rejected); integers where the field is an int; `seed` and `limits.*` unsigned integers.
+///   `.nan`, `.inf` and `-.inf` are rejected ("must be finite").
+/// - strings: valid UTF-8 (validate() checks it). Enum names may be quoted (`gravity: "off"`).
 /// - enums: lower snake case strings, see enum_names.hpp (`plant.base: clamped`).
 /// - `Channels` ([0] theta, [1] q): a 2-list `[theta, q]`, or one number for both channels.
 /// - lists of numbers: YAML sequences (`segments: [0.5, 1.0]`).
@@ -24,6 +26,11 @@
 /// (`plant.theta.EI`, `phases[1].duration`); `value` is parsed as YAML (`0.2`, `[25, 15]`,
 /// `{kind: step, at: 1}`). A valid key absent from the file is created; `phases[i]` must exist
 /// (without a `phases` key the implicit phase "main" is phases[0]).
+///
+/// **Parsing cannot hang.** The documents are counted on yaml-cpp's event parser, stopping at a token
+/// no rule consumes (yaml-cpp 0.7 would loop on it in LoadAll), then the first document is built by
+/// a single-document load. A phase's controller is merged over the scenario's on the schema keys
+/// only, sharing nodes (never expanding aliases): linear in the input.
 ///
 /// **Diagnostics.** Every problem is reported, none stops the reading:
 /// - `plant.theta.EII: unknown key (did you mean 'EI'?)` (nearest known key by edit distance);
@@ -55,7 +62,9 @@ ScenarioSpec load_scenario_file(const std::string& path, const std::vector<std::
 /// The fully resolved scenario as YAML: every field with its value (defaults included), every phase
 /// with its full merged controller, numbers in shortest round-trip form (format_number), so that
 /// parse_scenario(to_yaml(s)) == s exactly for any spec with finite numbers. Block style for maps,
-/// flow style for lists; strings double-quoted.
+/// flow style for lists; strings double-quoted. Other YAML readers read it back the same (PyYAML,
+/// YAML 1.1, is tested): reals always carry a '.' and a signed exponent (`4.0e-04`, `96.0`), and enum
+/// names that YAML 1.1 takes as bools or null (`off`, `on`, `yes`, `no`, ...) are quoted (`"off"`).
 std::string to_yaml(const ScenarioSpec& spec);
 
 /// The embedded default scenario: the text of scenarios/paper/seq1.yaml (Problem A, Sequence 1).

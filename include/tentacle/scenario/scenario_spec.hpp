@@ -228,9 +228,40 @@ struct OutputSpec {
   double sample_every = 1.0e-3;        ///< timeseries.csv row spacing, s; 0 = every step
   std::vector<double> snapshots;       ///< shapes.csv snapshot times, s (phase-independent, from t = 0)
   double snapshot_every = 0.0;         ///< in addition, a snapshot every this many s; 0 = off
-  double cylinder_radius = 0.0;        ///< figures only: draw a cylinder of this radius (Problem B coil), m; 0 = none
+  /// Not a file key (the file's key is world.cylinder.radius; `output.cylinder_radius` is refused with a pointer
+  /// to it): the reader copies world.cylinder.radius here for the summary writer, until it reads `world` itself.
+  double cylinder_radius = 0.0;
 
   bool operator==(const OutputSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
+};
+
+/// A cylinder in the world (the coil of Problem B wraps around it): drawn in the figures, not simulated (no
+/// contact); its axis follows the target coil (python/tentacle_plotting/arm.py).
+struct CylinderSpec {
+  double radius = 0.0;                 ///< m, >= 0; 0 = none
+  bool operator==(const CylinderSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
+};
+
+/// World geometry around the arm.
+struct WorldSpec {
+  CylinderSpec cylinder;
+  bool operator==(const WorldSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
+};
+
+/// Resource limits, checked by validate() before a run starts, with overflow-checked arithmetic
+/// (docs/input_limits.md). A scenario above one is refused naming the limit; raise it in the file
+/// (`limits: {max_steps: ...}`) or with `--set limits.max_steps=...`.
+struct LimitsSpec {
+  unsigned long long max_steps = 100000000;        ///< integrator steps over all phases (also bounds every period in steps)
+  unsigned long long max_rows = 2000000;           ///< timeseries.csv rows
+  unsigned long long max_snapshot_rows = 2000000;  ///< shapes.csv rows (snapshots x nodes per snapshot)
+  unsigned long long max_nodes = 100000;           ///< plant.nodes
+  unsigned long long max_links = 10000;            ///< plant.chain.links
+  unsigned long long max_phases = 10000;           ///< entries of phases
+  unsigned long long max_sensors = 1000;           ///< sensors.angle_network.positions (when enabled)
+  /// sensor weights compiled, phases x sensors x (plant.nodes + 1) doubles (8 bytes each)
+  unsigned long long max_sensor_weights = 50000000;
+  bool operator==(const LimitsSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
 struct ScenarioSpec {
@@ -243,6 +274,8 @@ struct ScenarioSpec {
   ControllerSpec controller;           ///< defaults for every phase (phases may override fields)
   std::vector<PhaseSpec> phases;
   OutputSpec output;
+  WorldSpec world;
+  LimitsSpec limits;
 
   bool operator==(const ScenarioSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };

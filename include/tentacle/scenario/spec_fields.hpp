@@ -240,7 +240,28 @@ void describe(V& v, S& p) {
   v.value("sample_every", p.sample_every);
   v.value("snapshots", p.snapshots);
   v.value("snapshot_every", p.snapshot_every);
-  v.value("cylinder_radius", p.cylinder_radius);
+}
+
+template <class V, SpecOf<CylinderSpec> S>
+void describe(V& v, S& p) {
+  v.value("radius", p.radius);
+}
+
+template <class V, SpecOf<WorldSpec> S>
+void describe(V& v, S& p) {
+  v.section("cylinder", p.cylinder);
+}
+
+template <class V, SpecOf<LimitsSpec> S>
+void describe(V& v, S& p) {
+  v.value("max_steps", p.max_steps);
+  v.value("max_rows", p.max_rows);
+  v.value("max_snapshot_rows", p.max_snapshot_rows);
+  v.value("max_nodes", p.max_nodes);
+  v.value("max_links", p.max_links);
+  v.value("max_phases", p.max_phases);
+  v.value("max_sensors", p.max_sensors);
+  v.value("max_sensor_weights", p.max_sensor_weights);
 }
 
 template <class V, SpecOf<ScenarioSpec> S>
@@ -254,6 +275,8 @@ void describe(V& v, S& p) {
   v.section("controller", p.controller);
   v.list("phases", p.phases);
   v.section("output", p.output);
+  v.section("world", p.world);
+  v.section("limits", p.limits);
 }
 
 }  // namespace tentacle
