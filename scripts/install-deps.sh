@@ -3,8 +3,9 @@
 # Idempotent: packages already present are left alone. Needs root (or sudo).
 set -euo pipefail
 
+# clang + libclang-rt-14-dev (libFuzzer and the sanitizer runtimes, only recommended by clang): scripts/fuzz.sh
 packages=(
-  build-essential cmake pkg-config clang
+  build-essential cmake pkg-config clang libclang-rt-14-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml

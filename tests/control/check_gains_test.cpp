@@ -88,6 +88,21 @@ TEST(CertificateTargets, BadFieldsAreListedWithTheirScenarioPaths) {
   }
 }
 
+// check_gains runs validate() (issue 7 §3), so a rule it never had of its own is reported too.
+TEST(CertificateTargets, RunsTheScenarioRules) {
+  ScenarioSpec s = paper_scenario();
+  s.output.sample_every = -1.0;
+  s.sensors.angle_network.width = 1e300;
+  try {
+    certificate_targets(s);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string got = e.diagnostics().to_string();
+    EXPECT_NE(got.find("output.sample_every = -1: must be >= 0\n"), std::string::npos) << got;
+    EXPECT_NE(got.find("sensors.angle_network.width = 1e+300: must be 0 or of magnitude"), std::string::npos) << got;
+  }
+}
+
 TEST(CheckGains, PaperScenarioFailsOnlyTheorem1AtM10) {
   const CheckGainsResult r = check_gains(paper_scenario());
   ASSERT_EQ(r.checks.size(), 6u);

@@ -8,10 +8,12 @@
 /// (format_number). An empty result means `compile()` may be called.
 ///
 /// Rule groups (spec section in brackets):
-/// - finiteness: every real number anywhere must be finite ("must be finite"); the other rules skip
-///   non-finite values, so each bad number is reported once.
+/// - finiteness: every real number anywhere must be finite ("must be finite"), and 0 or of magnitude
+///   in [1e-30, 1e+30] (beyond, products such as pi^2 / width^2 or a direction's squared norm over- or
+///   underflow); the other rules skip such values, so each bad number is reported once. Every string
+///   (name, description, phase names) must be valid UTF-8.
 /// - plant [§1, §3]: length > 0; dimension 2 or 3; c_sign +1 or -1 (sigma_C of §3.1); I_rho, EI > 0;
-///   b, c, rho_b, g, area >= 0; nodes in [8, 100000]; vertebrae >= 1; segments non-empty, > 0,
+///   b, c, rho_b, g, area >= 0; nodes in [8, limits.max_nodes]; vertebrae >= 1; segments non-empty, > 0,
 ///   strictly increasing, the last equal to length (relative 1e-12), each on a grid node
 ///   (s_k * nodes / length an integer within an absolute 1e-9); kind chain is not available yet (issue 4).
 /// - initial shape: mode >= 1; table s strictly increasing (>= 2 points) covering [0, l], theta the
@@ -24,9 +26,18 @@
 ///   [0, total duration].
 /// - sampling (both sensors): rate_hz >= 0 and, when > 0, the period 1/rate_hz a multiple of dt;
 ///   delay >= 0 and a multiple of dt; noise_std, rate_noise_std, quantization >= 0.
-/// - angle network [§4.1]: positions non-empty, in [0, l], strictly increasing; width > 0; when
-///   enabled, some support must reach the tip (|l - xi_i| < width/2), else chi(l) = 0 and law (4.2)
-///   is undefined. Tip curvature [§4.2]: length in [0, l].
+/// - angle network [§4.1], when enabled (a disabled network is not compiled, so not checked): positions
+///   non-empty (at most limits.max_sensors), in [0, l], strictly increasing; width > 0 with
+///   Lambda = pi^2 / width^2 a normal number; some support must reach the tip (|l - xi_i| < width/2),
+///   else chi(l) = 0 and law (4.2) is undefined. Tip curvature [§4.2]: length in [0, l].
+/// - chain: links <= limits.max_links (before the chain's own rules); gravity_direction with a squared
+///   norm that neither overflows nor underflows.
+/// - world: cylinder.radius >= 0.
+/// - limits (docs/input_limits.md), all in [1, 2^53]: the total steps sum(duration / dt) <= max_steps;
+///   every period in steps (sample_every, snapshot_every, sensor 1/rate_hz and delay, sampled control
+///   1/rate_hz) <= min(max_steps, 2^31 - 1); timeseries rows <= max_rows; shapes rows (snapshots x
+///   (max(nodes, links) + 1)) <= max_snapshot_rows; phases <= max_phases; phases x sensors x (nodes + 1)
+///   <= max_sensor_weights. Counts are computed in double and compared before any integer conversion.
 /// - controller, the scenario-level one and each phase's merged one [§6, §7]: k1, k2 >= 0;
 ///   rate_hz > 0 (and 1/rate_hz a multiple of dt when timing is sampled); torque_limit,
 ///   torque_rate_limit, M >= 0; theorem1 needs the angle network enabled, theorem2 the tip
