@@ -368,6 +368,18 @@ void check_limits(Diagnostics& d, const Context& c) {
           "the phases take " + count_text(total) + " steps of integrator.dt = " + format_number(c.dt) +
               " in all, above limits.max_steps = " + std::to_string(L.max_steps));
   total_ok = total_ok && total <= max_steps;
+  // the chain splits each step into ceil(dt / max_substep) substeps (an int): they count as steps
+  const double max_substep = c.spec.plant.chain.integrator.max_substep;
+  if (c.spec.plant.kind == PlantKind::kChain && c.dt_ok && max_substep >= checks::kMinMagnitude) {
+    const double sub = std::max(1.0, std::ceil(c.dt / max_substep - 1e-9));
+    if (sub * total > max_steps || sub > max_period) {
+      d.add("plant.chain.integrator.max_substep", format_number(max_substep),
+            "splits each step of integrator.dt = " + format_number(c.dt) + " into " + count_text(sub) +
+                " substeps: " + count_text(sub * total) + " in all, above limits.max_steps = " +
+                std::to_string(L.max_steps));
+      total_ok = false;
+    }
+  }
 
   const SensorsSpec& s = c.spec.sensors;
   const std::pair<std::string, const SamplingSpec*> samplings[] = {

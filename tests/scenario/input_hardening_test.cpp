@@ -40,22 +40,26 @@ TEST(InputHardening, LoneCommaAndFriendsAreSyntaxErrorsNotHangs) {
                   "yaml: a scenario file holds one document, found 3 (only the first is read)"));
 }
 
-// Sub-kilobyte billion-element alias expansion, merged into each phase's controller: was minutes and gigabytes.
+// A sub-kilobyte file of nested map aliases (10^9 leaves once expanded), merged into a phase's controller
+// key by key: was minutes and gigabytes (the merge recursed into every aliased map).
 TEST(InputHardening, AliasBombInTheMergedControllerIsLinear) {
-  std::string y = "controller:\n  x0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
-  for (int i = 1; i <= 9; ++i) {
-    y += "  x" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
-    for (int k = 0; k < 10; ++k) y += (k ? ", *a" : "*a") + std::to_string(i - 1);
-    y += "]\n";
-  }
-  y += "  k1: *a9\nphases:\n  - {name: p1}\n  - {name: p2, controller: {k2: *a9}}\n";
+  const std::string keys = "abcdefghij";
+  auto level = [&](const std::string& value) {
+    std::string m = "{";
+    for (char k : keys) m += std::string(m.size() > 1 ? ", " : "") + k + ": " + value;
+    return m + "}";
+  };
+  std::string y = "controller:\n  m0: &m0 " + level("1") + "\n";
+  for (int i = 1; i <= 9; ++i)
+    y += "  m" + std::to_string(i) + ": &m" + std::to_string(i) + " " + level("*m" + std::to_string(i - 1)) + "\n";
+  y += "  target: *m9\nphases:\n  - {name: p1, controller: {target: *m9, m9: *m9}}\n";
   ASSERT_LT(y.size(), 1024u);
   std::string out;
   const double t = seconds_of([&] { out = problems(y); });
   EXPECT_LT(t, 5.0) << out;
-  EXPECT_TRUE(out.find("controller.x9: unknown key") != std::string::npos) << out;
-  EXPECT_TRUE(out.find("controller.k1 = [") != std::string::npos) << out;  // a list where a number is due
-  EXPECT_LT(out.size(), 4000u) << out;                                     // values cut, not expanded
+  EXPECT_NE(out.find("controller.m9: unknown key"), std::string::npos) << out;
+  EXPECT_NE(out.find("controller.target.a: unknown key"), std::string::npos) << out;
+  EXPECT_LT(out.size(), 8000u) << out;  // values cut, never expanded
 }
 
 // A 1.5 MB controller of unknown keys, over several phases: was 12 s and 800 MB in the merge.
