@@ -52,7 +52,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 std::string unknown_key_rule(std::string_view key, const std::vector<std::string>& known) {
   // Close enough to suggest: one edit for keys of up to 3 characters, else max(2, length / 3);
   // a known key that starts with `key` counts as one edit.
-  const std::size_t limit = key.size() <= 3 ? 1 : std::max<std::size_t>(2, key.size() / 3);
+  // (an empty key is close to nothing)
+  const std::size_t limit = key.empty() ? 0 : key.size() <= 3 ? 1 : std::max<std::size_t>(2, key.size() / 3);
   const std::string* best = nullptr;
   std::size_t best_d = limit + 1;
   for (const auto& k : known) {
