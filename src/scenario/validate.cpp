@@ -146,6 +146,12 @@ void check_sensors(Diagnostics& d, const Context& c) {
             "must be in " + fmt_interval(0, c.l) + " (plant.length)");
   if (a.enabled) checks::increasing(d, an + ".positions", xi);
   const bool w_ok = a.enabled && positive(d, an + ".width", a.width);
+  // a weight narrower than one grid interval is not resolved (its discrete integrals vanish: design_failed)
+  const int nodes = c.spec.plant.nodes;
+  if (w_ok && c.l_ok && nodes >= 8 && a.width < c.l / nodes)
+    d.add(an + ".width", format_number(a.width),
+          "must be >= one grid interval plant.length / plant.nodes = " + format_number(c.l / nodes) +
+              " (a narrower weight is not resolved by the grid)");
   // Lambda = pi^2 / width^2 (3.11) must be a normal positive number, as the certificates and laws use it
   if (w_ok) {
     const double Lambda = std::numbers::pi * std::numbers::pi / (a.width * a.width);

@@ -164,8 +164,10 @@ TEST(InputHardening, NumbersThatOverflowTheModelAreRefused) {
   EXPECT_TRUE(has(problems("", {"plant.length=1e308", "plant.segments=[1e308]"}), "plant.length = 1e+308: " + m));
   EXPECT_TRUE(has(problems("plant: {kind: chain}\n", {"plant.chain.gravity_direction=[1e200, 0, 0]"}),
                   "plant.chain.gravity_direction[0] = 1e+200: " + m));
-  // inside the range: Lambda = pi^2 / w^2 stays a normal number, no message
-  EXPECT_EQ(problems("", {"sensors.angle_network.width=1e-12", "sensors.angle_network.positions=[1.0]"}), "");
+  // inside the range, a width the grid does not resolve: was design_failed at t = 0 after validating
+  EXPECT_EQ(problems("", {"sensors.angle_network.width=1e-12", "sensors.angle_network.positions=[1.0]"}),
+            "sensors.angle_network.width = 1e-12: must be >= one grid interval plant.length / plant.nodes = "
+            "0.010416666666666666 (a narrower weight is not resolved by the grid)\n");
 }
 
 TEST(InputHardening, ADisabledNetworkHasNoPositionRules) {
