@@ -27,8 +27,8 @@
 /// - sampling (both sensors): rate_hz >= 0 and, when > 0, the period 1/rate_hz a multiple of dt;
 ///   delay >= 0 and a multiple of dt; noise_std, rate_noise_std, quantization >= 0.
 /// - angle network [§4.1], when enabled (a disabled network is not compiled, so not checked): positions
-///   non-empty (at most limits.max_sensors), in [0, l], strictly increasing; width > 0 with
-///   Lambda = pi^2 / width^2 a normal number; some support must reach the tip (|l - xi_i| < width/2),
+///   non-empty (at most limits.max_sensors), in [0, l], strictly increasing; width >= l / nodes (one
+///   grid interval) with Lambda = pi^2 / width^2 a normal number; some support must reach the tip (|l - xi_i| < width/2),
 ///   else chi(l) = 0 and law (4.2) is undefined. Tip curvature [§4.2]: length in [0, l].
 /// - chain: links <= limits.max_links (before the chain's own rules); gravity_direction with a squared
 ///   norm that neither overflows nor underflows.
