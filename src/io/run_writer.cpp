@@ -222,7 +222,7 @@ void RunDirectoryWriter::on_finish(const Model& model, const Data& data, const R
         {"length", spec.plant.length},
         {"segments", spec.plant.segments},
         {"sensor_positions", sensors},
-        {"cylinder_radius", spec.output.cylinder_radius > 0 ? json(spec.output.cylinder_radius) : json(nullptr)},
+        {"cylinder_radius", spec.world.cylinder.radius > 0 ? json(spec.world.cylinder.radius) : json(nullptr)},
         {"phases", phases}}},
       {"diagnostics",
        {{"channels", nc},

@@ -78,12 +78,28 @@ TEST(CertificateTargets, BadFieldsAreListedWithTheirScenarioPaths) {
     certificate_targets(s);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.diagnostics().to_string(),
-              "plant.c_sign = 2: must be +1 or -1\n"
-              "plant.theta.EI = -0.1: must be > 0\n"
-              "sensors.angle_network.width = 0: must be > 0\n"
-              "phases[0].controller.k2[0] = -1: must be >= 0\n"
-              "phases[3].locked[0] = 3: must be a segment index in 1..2\n");
+    // validate()'s messages (check_gains runs the scenario's rules, it has no copy of them)
+    const std::string got = e.diagnostics().to_string();
+    for (const char* line : {"plant.c_sign = 2: must be +1 or -1\n", "plant.theta.EI = -0.1: must be > 0\n",
+                             "sensors.angle_network.width = 0: must be > 0\n",
+                             "phases[0].controller.k2[0] = -1: must be >= 0\n",
+                             "phases[3].locked[0] = 3: must be a segment index in 1..2\n"})
+      EXPECT_NE(got.find(line), std::string::npos) << line << "in:\n" << got;
+  }
+}
+
+// check_gains runs validate() (issue 7 §3), so a rule it never had of its own is reported too.
+TEST(CertificateTargets, RunsTheScenarioRules) {
+  ScenarioSpec s = paper_scenario();
+  s.output.sample_every = -1.0;
+  s.sensors.angle_network.width = 1e300;
+  try {
+    certificate_targets(s);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string got = e.diagnostics().to_string();
+    EXPECT_NE(got.find("output.sample_every = -1: must be >= 0\n"), std::string::npos) << got;
+    EXPECT_NE(got.find("sensors.angle_network.width = 1e+300: must be 0 or of magnitude"), std::string::npos) << got;
   }
 }
 
