@@ -21,11 +21,10 @@ plant:
   vertebrae: 24
   nodes: 96
   initial: {kind: straight}
-  chain:                   # the Section 5 arm as rigid vertebrae: same EI, mass 0.8 kg/m, the PDE's b as drag,
-    links: 24              # the boundary torque as an ideal tip couple
-    EI: 0.1
+  chain:                   # the Section 5 arm as rigid vertebrae (plant.vertebrae of them, mass plant.rho_b):
+    joint_springs: continuum  # same EI as a discretised continuum, the PDE's b as drag, the boundary torque
+    EI: 0.1                # as an ideal tip couple
     GJ: 0.1
-    linear_density: 0.8
     drag: 0.06
     joint_damping: 0.0
     actuator: tip_couple

@@ -32,7 +32,8 @@ plant:
   vertebrae: 24
   nodes: 96
   chain:
-    links: 24
+    joint_springs: given   # the rig's own joint springs (every joint, the clamp joint included):
+    joint_stiffness: 36.0  # EI / d = 1.5 N m^2 / (1/24 m) (docs/chain_plant.md, "Joint springs")
     actuator: tendon_motor
 integrator: {dt: 1.0e-3}
 sensors:

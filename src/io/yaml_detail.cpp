@@ -87,6 +87,8 @@ class SchemaBuilder {
   void list(std::string_view key, const std::vector<S>&) {
     s_.entries.push_back({std::string(key), Schema::Kind::kList, build(S{})});
   }
+  // a removed key stays a known leaf, so `--set` passes it to the reader, which names its replacement
+  void retired(std::string_view key, std::string_view) { s_.entries.push_back({std::string(key), Schema::Kind::kLeaf, nullptr}); }
   template <class S>
   static std::shared_ptr<const Schema> build(const S& sub) {
     auto child = std::make_shared<Schema>();

@@ -140,14 +140,22 @@ class Reader {
     if (n) read_map(n, path(key), sub, d_);
   }
 
-  void list(std::string_view key, std::vector<PhaseSpec>& phases) {
+  // A list of structs; phases merge the scenario-level controller into each item, other lists do not.
+  template <class S>
+  void list(std::string_view key, std::vector<S>& items) {
+    constexpr bool phases = std::is_same_v<S, PhaseSpec>;
     const YAML::Node n = take(key);
     if (!n) return;
-    if (!n.IsSequence()) return d_.add(path(key), node_text(n), "must be a list of phase maps");
+    if (!n.IsSequence()) return d_.add(path(key), node_text(n), phases ? "must be a list of phase maps" : "must be a list of maps");
     const YAML::Node base = map_["controller"];
-    phases.assign(n.size(), PhaseSpec{});
+    items.assign(n.size(), S{});
     for (std::size_t i = 0; i < n.size(); ++i)
-      read_map(n[i], path(key) + "[" + std::to_string(i) + "]", phases[i], d_, &base);
+      read_map(n[i], path(key) + "[" + std::to_string(i) + "]", items[i], d_, phases ? &base : nullptr);
+  }
+
+  // A removed key (spec_fields.hpp retired()): present is an error naming its replacement.
+  void retired(std::string_view key, std::string_view use) {
+    if (const YAML::Node n = take(key); n) d_.add(path(key), node_text(n), "was removed: use " + std::string(use));
   }
 
   // Reads `node` (a map, or null for "all defaults") into `s` under the dotted `path`.

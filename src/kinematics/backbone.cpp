@@ -68,4 +68,9 @@ void second_derivative(const Eigen::Ref<const Eigen::VectorXd>& f, double ds, Ei
   d2f(n - 1) = d2f(n - 2);
 }
 
+void to_world(const Eigen::Matrix3d& rotation, const Vec3& position, Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3>> r) {
+  if (rotation.isIdentity(0.0) && position.isZero(0.0)) return;
+  for (Eigen::Index i = 0; i < r.rows(); ++i) r.row(i) = (position + rotation * r.row(i).transpose()).transpose();
+}
+
 }  // namespace tentacle::kinematics

@@ -1,6 +1,8 @@
 // Gravity h(w) of (3.1) along the arm (see distributed_plant.hpp for the models).
 #include "distributed_gravity.hpp"
 
+#include "tentacle/plant/loads.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
@@ -161,12 +163,52 @@ void add_suffix_weight(const DistributedModel& m, const PlantLayout& lay, const 
 
 }  // namespace
 
+namespace {
+
+// h_ch(s_i) += R_i . dt/d omega_ch(s_i) (t of (2.2), R_i the resultant of the loads beyond node i);
+// a locked distal suffix passes its loads to the last free node like add_suffix_weight.
+void add_loads(const DistributedModel& m, const PlantLayout& lay, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
+               Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
+  const bool planar = m.n_channels == 1;
+  const int n = m.n_nodes;
+  const auto& R = m.load_resultant;
+  auto at = [&](int i, double& ft, double& fq) {
+    const double ct = std::cos(wt(i)), st = std::sin(wt(i));
+    const double sq = planar ? 1.0 : std::sin(wq(i)), cq = planar ? 0.0 : std::cos(wq(i));
+    ft = sq * (R(2, i) * ct - R(0, i) * st);                          // R . (-sin th sin q, 0, cos th sin q)
+    fq = planar ? 0.0 : cq * (R(0, i) * ct + R(2, i) * st) - R(1, i) * sq;  // R . (cos th cos q, -sin q, sin th cos q)
+  };
+  for (int i = 0; i < n; ++i) {
+    double ft, fq;
+    at(i, ft, fq);
+    ht(i) += ft;
+    if (!planar) hq(i) += fq;
+  }
+  if (lay.all_locked || lay.last_free >= n - 1) return;
+  // Q = int_{s_L}^{l} R . dt/d omega ds (trapezoid): the suffix turns rigidly with the last free node
+  const int L = lay.last_free;
+  double qt = 0.0, qq = 0.0;
+  for (int i = L; i < n; ++i) {
+    double ft, fq;
+    at(i, ft, fq);
+    const double wgt = (i == L || i == n - 1) ? 0.5 * m.ds : m.ds;
+    qt += wgt * ft;
+    qq += wgt * fq;
+  }
+  ht(L) += 2.0 / m.ds * qt;
+  if (!planar) hq(L) += 2.0 / m.ds * qq;
+}
+
+}  // namespace
+
 void gravity_into(const DistributedModel& m, int layout, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
                   Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
   const auto& p = m.spec;
-  if (p.gravity == GravityModel::kOff) {
+  const PlantLayout& layout_ref = m.layouts[static_cast<std::size_t>(layout)];
+  if (p.gravity == GravityModel::kOff || m.gravity_in_loads) {
     ht.setZero();
     hq.setZero();
+    if (m.load_resultant.cols() > 0) add_loads(m, layout_ref, wt, wq, ht, hq);
     return;
   }
   const bool planar = m.n_channels == 1;
@@ -181,6 +223,41 @@ void gravity_into(const DistributedModel& m, int layout, const Eigen::VectorXd& 
   const PlantLayout& lay = m.layouts[static_cast<std::size_t>(layout)];
   if (p.gravity == GravityModel::kPhysical && !lay.all_locked && lay.last_free < m.n_nodes - 1)
     add_suffix_weight(m, lay, wt, wq, ht, hq);
+  if (m.load_resultant.cols() > 0) add_loads(m, lay, wt, wq, ht, hq);
+}
+
+void set_distributed_loads(DistributedModel& m, const std::vector<ArmLoad>& loads) {
+  const Eigen::Matrix3d rb = rotation_from_vector(m.spec.base_pose.rotation);
+  const auto& bp = m.spec.base_pose.position;
+  m.base_rotation = rb;
+  m.base_position = Eigen::Vector3d(bp.at(0), bp.at(1), bp.at(2));
+  const bool rotated = !rb.isIdentity(0.0);
+  m.gravity_in_loads = rotated && m.spec.gravity == GravityModel::kPhysical;
+  if (loads.empty() && !m.gravity_in_loads) return;
+  const int n = m.n_nodes;
+  const double ds = m.ds, l = m.spec.length;
+  m.load_resultant = Eigen::Matrix3Xd::Zero(3, n);
+  // trapezoid weight of node i in the free-end sense (mu_0 = mu_N = ds / 2)
+  auto mu = [&](int i) { return (i == 0 || i == n - 1) ? 0.5 * ds : ds; };
+  for (const ArmLoad& a : loads) {
+    const Eigen::Vector3d f = rb.transpose() * a.force;
+    if (a.distributed) {
+      // continuous resultant int_{max(s_i, a)}^{b} f ds (as the physical weight)
+      for (int i = 0; i < n; ++i) m.load_resultant.col(i) += f * std::max(0.0, a.s_end - std::max(m.s(i), a.s_begin));
+      continue;
+    }
+    // point at sigma: r(sigma) on the trapezoid backbone between nodes j and j + 1 moves with
+    // omega_i by c_i dt_i: c_i = mu_i (i < j), ds / 2 + delta / 2 (i = j), delta / 2 (i = j + 1)
+    const int j = std::min(static_cast<int>(std::floor(a.s_begin / ds)), n - 2);
+    const double delta = a.s_begin - m.s(j);
+    for (int i = 0; i < j; ++i) m.load_resultant.col(i) += f;
+    m.load_resultant.col(j) += f * ((0.5 * ds + 0.5 * delta) / mu(j));
+    m.load_resultant.col(j + 1) += f * (0.5 * delta / mu(j + 1));
+  }
+  if (m.gravity_in_loads) {
+    const Eigen::Vector3d g = rb.transpose() * Eigen::Vector3d(0.0, 0.0, -m.spec.g) * m.spec.rho_b;
+    for (int i = 0; i < n; ++i) m.load_resultant.col(i) += g * (l - m.s(i));
+  }
 }
 
 void compute_gravity(const DistributedModel& m, DistributedData& d) {

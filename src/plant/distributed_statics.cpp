@@ -50,7 +50,7 @@ StaticResult solve_static(const DistributedModel& m, int layout, const Channels&
       res.message = "the fixed-point iteration produced a non-finite value";
       return res;
     }
-    if (m.spec.gravity == GravityModel::kOff || change <= tolerance) {
+    if ((m.spec.gravity == GravityModel::kOff && m.load_resultant.cols() == 0) || change <= tolerance) {  // loads: iterate too
       res.ok = true;
       w = tmp.w;
       return res;

@@ -74,10 +74,10 @@ void check_plant(Diagnostics& d, const Context& c) {
     // the chain's own rules (plant/chain/chain_model.hpp), once its pose vectors are usable
     const Diagnostics pose = validate_chain_pose(p);
     d.append(pose);
-    if (pose.ok() && c.l_ok && !p.segments.empty()) d.append(validate_chain(p.chain, chain_geometry(p)));
-    if (p.chain.links != p.vertebrae)
-      d.add("plant.vertebrae", std::to_string(p.vertebrae),
-            "must equal plant.chain.links = " + std::to_string(p.chain.links) + " (one vertebra per rigid link)");
+    if (pose.ok() && c.l_ok && !p.segments.empty()) {
+      const bool loads_ok = std::all_of(c.spec.loads.begin(), c.spec.loads.end(), [](const LoadSpec& x) { return x.force.size() == 3; });
+      d.append(validate_chain(chain_spec(p), chain_geometry(p, loads_ok ? c.spec.loads : std::vector<LoadSpec>{})));
+    }
   }
   positive(d, "plant.length", p.length);
   if (p.dimension != 2 && p.dimension != 3) d.add("plant.dimension", std::to_string(p.dimension), "must be 2 or 3");
@@ -245,8 +245,13 @@ void check_phases(Diagnostics& d, const Context& c) {
     if (!ph.pressure.empty() && static_cast<int>(ph.pressure.size()) != K)
       d.add(p + ".pressure", list_text(ph.pressure),
             "must be empty or give one pressure per segment (" + std::to_string(K) + ")");
-    for (std::size_t j = 0; j < ph.pressure.size(); ++j)
+    for (std::size_t j = 0; j < ph.pressure.size(); ++j) {
       non_negative(d, p + ".pressure[" + std::to_string(j) + "]", ph.pressure[j]);
+      const double pmax = c.spec.plant.chain.pneumatic.max_pressure;
+      if (ph.pressure[j] > pmax)  // the supply cannot give more: an input error, not a silent clamp
+        d.add(p + ".pressure[" + std::to_string(j) + "]", format_number(ph.pressure[j]),
+              "must be <= plant.chain.pneumatic.max_pressure = " + format_number(pmax) + " (the supply pressure, Pa)");
+    }
     check_torque(d, p + ".torque", ph.torque);
     check_controller(d, c, p + ".controller", ph.controller);
   }
@@ -267,6 +272,38 @@ void check_output(Diagnostics& d, const Context& c) {
             "must be in " + fmt_interval(0, total) + " (the total duration of the phases, s)");
 }
 
+// plant.base_pose (both plants) and the loads list (docs/loads.md).
+void check_base_pose_and_loads(Diagnostics& d, const Context& c) {
+  const PlantSpec& p = c.spec.plant;
+  const auto& pose = p.base_pose;
+  if (p.kind != PlantKind::kChain) {  // the chain's rules report the sizes (validate_chain_pose)
+    if (pose.position.size() != 3) d.add("plant.base_pose.position", list_text(pose.position), "must have 3 components (x, y, z)");
+    if (pose.rotation.size() != 3) d.add("plant.base_pose.rotation", list_text(pose.rotation), "must have 3 components (x, y, z)");
+  }
+  if (pose.rotation.size() == 3 && std::hypot(pose.rotation[0], pose.rotation[1], pose.rotation[2]) > 0.0) {
+    if (p.dimension == 2 && (pose.rotation[0] != 0.0 || pose.rotation[2] != 0.0))
+      d.add("plant.base_pose.rotation", list_text(pose.rotation), "2-D arms move in the XZ plane: only a rotation about Y, [0, a, 0]");
+    if (p.kind == PlantKind::kDistributed && p.gravity == GravityModel::kPaper)
+      d.add("plant.base_pose.rotation", list_text(pose.rotation),
+            "a rotated base needs plant.gravity = physical or off (the paper's h is not a weight with a direction)");
+  }
+  for (std::size_t i = 0; i < c.spec.loads.size(); ++i) {
+    const LoadSpec& ld = c.spec.loads[i];
+    const std::string f = "loads[" + std::to_string(i) + "]";
+    if (ld.force.size() != 3) d.add(f + ".force", list_text(ld.force), "must have 3 components (x, y, z), world frame");
+    if (!c.l_ok) continue;
+    const std::string in = "must be in " + fmt_interval(0, c.l) + " (plant.length), or < 0 for the tip";
+    if (ld.kind == LoadSpec::Kind::kPoint) {
+      if (ld.s > c.l) d.add(f + ".s", format_number(ld.s), in);
+      continue;
+    }
+    const double end = ld.s_end < 0.0 ? c.l : ld.s_end;
+    if (!(ld.s_begin >= 0.0 && ld.s_begin < c.l)) d.add(f + ".s_begin", format_number(ld.s_begin), "must be in [0, plant.length)");
+    if (ld.s_end > c.l) d.add(f + ".s_end", format_number(ld.s_end), in);
+    else if (!(end > ld.s_begin)) d.add(f + ".s_end", format_number(ld.s_end), "must be > " + f + ".s_begin = " + format_number(ld.s_begin));
+  }
+}
+
 }  // namespace
 
 Diagnostics validate(const ScenarioSpec& spec) {
@@ -281,6 +318,7 @@ Diagnostics validate(const ScenarioSpec& spec) {
   check_controller(d, c, "controller", spec.controller);
   check_phases(d, c);
   check_output(d, c);
+  check_base_pose_and_loads(d, c);
   return checks::drop_inherited(d);
 }
 

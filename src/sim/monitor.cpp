@@ -101,6 +101,7 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
     put(chain_energy(m.chain, scratch_chain_).total());
   } else {
     kinematics::backbone(P.s, d.plant.w[0], d.plant.w[1], kinematics::Vec3::Zero(), r_);  // q = pi/2 when planar
+    kinematics::to_world(P.base_rotation, P.base_position, r_);  // plant.base_pose (identity: untouched)
     put(r_(N, 0));
     put(r_(N, 1));
     put(r_(N, 2));
@@ -265,6 +266,7 @@ void Monitor::shape(const Model& m, const Data& d, Eigen::Matrix<double, Eigen::
   }
   out.resize(P.n_nodes, 8);
   kinematics::backbone(P.s, d.plant.w[0], d.plant.w[1], kinematics::Vec3::Zero(), r_);
+  kinematics::to_world(P.base_rotation, P.base_position, r_);  // plant.base_pose (identity: untouched)
   out.col(0) = P.s;
   out.col(1) = d.plant.w[0];
   out.col(2) = d.plant.w[1];

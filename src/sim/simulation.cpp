@@ -3,6 +3,7 @@
 #include "pipeline.hpp"
 #include "tentacle/plant/chain/chain_from_spec.hpp"
 #include "tentacle/plant/chain/chain_step.hpp"
+#include "tentacle/plant/loads.hpp"
 
 #include <cmath>
 #include <set>
@@ -59,8 +60,9 @@ Model compile(const ScenarioSpec& spec) {
   }
   m.plant = compile_distributed(spec.plant, spec.integrator, patterns);
   m.is_chain = spec.plant.kind == PlantKind::kChain;
+  if (!m.is_chain) set_distributed_loads(m.plant, resolve_loads(spec.loads, spec.plant.length));  // loads, base pose
   if (m.is_chain) {
-    m.chain = compile_chain(spec.plant.chain, chain_geometry(spec.plant));
+    m.chain = compile_chain(chain_spec(spec.plant), chain_geometry(spec.plant, spec.loads));
     m.n_films = m.chain.n_segments;
     m.basis.kind = BackboneBasis::Kind::kSpans;
     m.basis.start = Eigen::Map<const Eigen::VectorXd>(m.chain.s_start.data(), m.chain.n_links);

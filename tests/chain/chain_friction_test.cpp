@@ -21,6 +21,8 @@ Rig make_rig(int dim = 2) {
   ChainSpec s;
   s.actuator = ChainActuator::kTipCouple;
   s.joint_damping = 3.0;  // settle faster than the rig's 5 % (not a friction parameter)
+  s.joint_springs = ChainJointSprings::kGiven;  // the rig's equal joint springs k = EI / d
+  s.joint_stiffness = s.EI / (1.0 / s.links);
   ChainGeometry g;
   g.dimension = dim;
   g.gravity.setZero();
@@ -29,7 +31,7 @@ Rig make_rig(int dim = 2) {
   r.u = make_chain_input(r.m);
   const auto& p = s.pneumatic;
   const double normal = p.max_pressure * p.piston_area - p.spring_preload;
-  r.k = s.EI / (1.0 / s.links);
+  r.k = s.joint_stiffness;
   r.tau_s = p.mu_static * normal * p.friction_radius;
   r.tau_k = p.mu_kinetic * normal * p.friction_radius;
   return r;

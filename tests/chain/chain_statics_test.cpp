@@ -1,4 +1,4 @@
-// Statics under a tip couple (discrete arc, convergence to the continuum arc) and small free
+// Statics under a tip couple (discrete midpoint arc, second-order convergence to the continuum arc) and small free
 // vibrations against the eigenfrequencies of independently assembled linearised M and K.
 #include <gtest/gtest.h>
 
@@ -43,13 +43,36 @@ ChainGeometry no_gravity(int links) {
 
 }  // namespace
 
-TEST(ChainStatics, TipCoupleGivesEqualJointAnglesAndTheDiscreteArc) {
+TEST(ChainStatics, TipCoupleGivesTheDiscreteMidpointArc) {
+  // joint_springs = continuum: the clamp joint has 2 EI / d, the others EI / d, so a tip couple turns
+  // joint 0 by alpha / 2 and every other joint by alpha; vertebra i points at the continuum angle of
+  // its centre, (i + 1/2) alpha.
   const int n = 24;
   const double tau = 1.5, EI = 1.5, d = 1.0 / n, k = EI / d, alpha = tau / k;
   const ChainModel m = compile_chain(static_spec(n), no_gravity(n));
   const ChainData data = settle_under_couple(m, tau, 30.0);
+  EXPECT_NEAR(data.q(0), alpha / 2, 1e-9 * alpha);
+  for (int j = 1; j < n; ++j) EXPECT_NEAR(data.q(j), alpha, 1e-9 * alpha) << "joint " << j;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int j = 0; j < n; ++j) {
+    const double a = (j + 0.5) * alpha;
+    EXPECT_NEAR((data.joint_positions[j] - p).norm(), 0.0, 1e-9) << "joint " << j;
+    EXPECT_NEAR(data.vertebrae[j].theta, M_PI / 2 + a, 1e-9);
+    p += d * Eigen::Vector3d(-std::sin(a), 0, std::cos(a));
+  }
+  EXPECT_NEAR((data.joint_positions[n] - p).norm(), 0.0, 1e-9);
+}
+
+TEST(ChainStatics, GivenSpringsTipCoupleGivesEqualJointAnglesAndTheDiscreteArc) {
+  // joint_springs = given with k = EI / d on every joint (the clamp joint included): N equal angles.
+  const int n = 24;
+  const double tau = 1.5, EI = 1.5, d = 1.0 / n, k = EI / d, alpha = tau / k;
+  ChainSpec s = static_spec(n);
+  s.joint_springs = ChainJointSprings::kGiven;
+  s.joint_stiffness = k;
+  const ChainModel m = compile_chain(s, no_gravity(n));
+  const ChainData data = settle_under_couple(m, tau, 30.0);
   for (int j = 0; j < n; ++j) EXPECT_NEAR(data.q(j), alpha, 1e-9 * alpha) << "joint " << j;
-  // Exact discrete arc: vertebra i is turned by (i + 1) alpha from the vertical, towards -X.
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int j = 0; j < n; ++j) {
     EXPECT_NEAR((data.joint_positions[j] - p).norm(), 0.0, 1e-9) << "joint " << j;
@@ -59,23 +82,21 @@ TEST(ChainStatics, TipCoupleGivesEqualJointAnglesAndTheDiscreteArc) {
   EXPECT_NEAR((data.joint_positions[n] - p).norm(), 0.0, 1e-9);
 }
 
-TEST(ChainStatics, TipTendsToTheContinuumArcAtFirstOrder) {
+TEST(ChainStatics, TipTendsToTheContinuumArcAtSecondOrder) {
   const double tau = 1.5, EI = 1.5, kappa = tau / EI, phi = kappa * 1.0;
   const Eigen::Vector3d arc(-(1 - std::cos(phi)) / kappa, 0, std::sin(phi) / kappa);
   std::vector<double> err;
   for (int n : {12, 24, 48, 96}) {
     const ChainModel m = compile_chain(static_spec(n), no_gravity(n));
     const ChainData data = settle_under_couple(m, tau, 30.0);
-    EXPECT_NEAR(data.vertebrae[n - 1].theta, M_PI / 2 + phi, 1e-8);  // tip angle exact for every N
+    // the tip vertebra points at the continuum angle of its centre l - d / 2
+    EXPECT_NEAR(data.vertebrae[n - 1].theta, M_PI / 2 + kappa * (1.0 - 0.5 / n), 1e-8);
     err.push_back((data.joint_positions[n] - arc).norm());
   }
-  for (std::size_t i = 1; i < err.size(); ++i) {
-    const double order = std::log2(err[i - 1] / err[i]);
-    EXPECT_GT(order, 0.95) << "N step " << i;
-    EXPECT_LT(order, 1.05) << "N step " << i;
-  }
-  // Leading term: the polygon is the arc turned by alpha / 2 about the base, |tip| * alpha / 2.
-  EXPECT_NEAR(err.back(), arc.norm() * (phi / 96) / 2, 0.02 * err.back());
+  for (std::size_t i = 1; i < err.size(); ++i) EXPECT_NEAR(std::log2(err[i - 1] / err[i]), 2.0, 0.05) << "N step " << i;
+  // Leading term of the midpoint rule for a chord: |tip| * phi^2 / (24 N^2) (each link is shorter
+  // than its arc by the factor sin(a / 2) / (a / 2) = 1 - a^2 / 24, a = phi / N).
+  EXPECT_NEAR(err.back(), arc.norm() * std::pow(phi / 96, 2) / 24, 0.02 * err.back());
 }
 
 namespace {
@@ -101,7 +122,7 @@ ModeCheck vibrate(int dim, bool gravity, int mode, int links = 24) {
   const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);
   const Eigen::MatrixXd M = chain_ref::mass_matrix(r, q0);
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) K(i, i) = s.EI / (1.0 / s.links);
+  for (int i = 0; i < n; ++i) K(i, i) = s.EI / (1.0 / s.links) * (i < m.dofs_per_joint ? 2.0 : 1.0);  // continuum: 2 EI / d at the clamp
   K += chain_ref::gravity_stiffness(r, q0);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
   const int idx = dim == 2 ? mode : 2 * mode;  // 3-D: modes come in theta/q pairs

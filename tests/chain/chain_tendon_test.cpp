@@ -34,6 +34,8 @@ ChainModel tendon_model(int dim, ChainActuator act = ChainActuator::kTendonIdeal
   s.links = 8;
   s.actuator = act;
   s.tendon.pretension = pretension;
+  s.joint_springs = ChainJointSprings::kGiven;  // equal springs: every joint sees the same statics
+  s.joint_stiffness = s.EI / (1.0 / s.links);
   ChainGeometry g;
   g.dimension = dim;
   g.gravity.setZero();
@@ -55,8 +57,8 @@ void expect_routing_forces(int dim) {
     for (int k = 0; k < m.n_dof; ++k) {
       Eigen::VectorXd e = Eigen::VectorXd::Zero(m.n_dof);
       e(k) = 1e-6;
-      const double dl = (cable_length(r, m.spec.gap, m.cable_hole[c], q + e) -
-                         cable_length(r, m.spec.gap, m.cable_hole[c], q - e)) / 2e-6;
+      const double dl = (cable_length(r, m.gap, m.cable_hole[c], q + e) -
+                         cable_length(r, m.gap, m.cable_hole[c], q - e)) / 2e-6;
       EXPECT_NEAR(tau(k), -40.0 * dl, 1e-6) << "cable " << c << " dof " << k;
     }
   }
@@ -86,7 +88,7 @@ TEST(ChainTendon, StaticsFollowTheRoutingGeometryAlongTheChain) {
   // Planar joint: hole at x = h, lower point (h, -g/2), upper point R(a) (h, g/2) (2-D (x, z)).
   const double tau = 0.4, t0 = 10.0;  // dT = 16 N < 2 T0: both cables stay taut
   const ChainModel m = tendon_model(2, ChainActuator::kTendonIdeal, t0);
-  const double r = m.spec.tendon.cable_radius, g = m.spec.gap, k = m.spec.EI / m.spacing, dT = tau / r;
+  const double r = m.spec.tendon.cable_radius, g = m.gap, k = m.spec.joint_stiffness, dT = tau / r;
   auto length = [&](double h, double a) {
     const double x = h * std::cos(a) - 0.5 * g * std::sin(a) - h, z = h * std::sin(a) + 0.5 * g * std::cos(a) + 0.5 * g;
     return std::hypot(x, z);

@@ -41,7 +41,7 @@ TEST(ChainValidate, ListsEveryProblem) {
   EXPECT_TRUE(has(d, "plant.dimension = 4: must be 2 or 3"));
   EXPECT_TRUE(has(d, "plant.segments[1] = 0.5: must be > 0.6 (strictly increasing, > 0)"));
   EXPECT_TRUE(has(d, "plant.segments[1] = 0.5: the last segment end must equal plant.length = 1"));
-  EXPECT_TRUE(has(d, "plant.chain.links = 1: must be >= 2"));
+  EXPECT_TRUE(has(d, "plant.vertebrae = 1: must be >= 2 (the chain's rigid links)"));
   EXPECT_TRUE(has(d, "plant.chain.joint_dofs = 4: must be 2 (universal) or 3 (spherical)"));
   EXPECT_TRUE(has(d, "plant.chain.EI = -1: must be > 0"));
   EXPECT_TRUE(has(d, "plant.chain.joint_damping = -0.5: must be >= 0"));
@@ -62,8 +62,34 @@ TEST(ChainValidate, SegmentsHoldWholeVertebraeAndTheGapFits) {
   g.segments = {0.55, 1.0};
   const Diagnostics d = validate_chain(s, g);
   EXPECT_TRUE(has(d, "plant.segments[0] = 0.55: must be a multiple of the vertebra spacing 0.1 (segments hold whole vertebrae)"));
-  EXPECT_TRUE(has(d, "plant.chain.gap = 0.2: must be < the vertebra spacing plant.length / plant.chain.links = 0.1"));
+  EXPECT_TRUE(has(d, "plant.chain.gap = 0.2: must be < the vertebra spacing plant.length / plant.vertebrae = 0.1"));
   EXPECT_EQ(d.items().size(), 2u) << d.to_string();
+}
+
+TEST(ChainValidate, JointSpringsAreContinuumOrGiven) {
+  ChainSpec s;
+  s.joint_stiffness = 36.0;  // a given spring with continuum springs: a double meaning
+  EXPECT_TRUE(has(validate_chain(s, ChainGeometry{}),
+                  "plant.chain.joint_stiffness = 36: must be 0 (unset) with plant.chain.joint_springs = continuum "
+                  "(springs from EI); set plant.chain.joint_springs = given for a rig with given joint springs"));
+  s.joint_springs = ChainJointSprings::kGiven;
+  EXPECT_TRUE(validate_chain(s, ChainGeometry{}).ok());
+  s.joint_stiffness = 0.0;
+  EXPECT_TRUE(has(validate_chain(s, ChainGeometry{}), "plant.chain.joint_stiffness = 0: must be > 0"));
+}
+
+TEST(ChainValidate, AutoGapScalesWithTheSpacingAndTheTipCoupleHasNoCables) {
+  ChainSpec s;
+  s.links = 200;  // the fixed 15 mm gap would exceed the 5 mm spacing
+  ChainGeometry g;
+  EXPECT_TRUE(validate_chain(s, g).ok()) << validate_chain(s, g).to_string();
+  EXPECT_NEAR(compile_chain(s, g).gap, 0.36 / 200, 1e-15);
+  s.links = 24;
+  EXPECT_NEAR(compile_chain(s, g).gap, 0.015, 1e-15);
+  s.tendon.cable_radius = 0.05;  // outside the vertebra: an error with tendons only
+  EXPECT_FALSE(validate_chain(s, g).ok());
+  s.actuator = ChainActuator::kTipCouple;
+  EXPECT_TRUE(validate_chain(s, g).ok()) << validate_chain(s, g).to_string();
 }
 
 TEST(ChainValidate, PlanarBaseMustKeepTheYAxis) {

@@ -25,7 +25,7 @@ inline Ref from(const tentacle::ChainModel& m) {
   r.d = m.geometry.length / m.spec.links;
   r.mass = m.spec.linear_density * r.d;
   r.tip_mass = m.spec.tip_mass;
-  const double lb = r.d - m.spec.gap, rv = m.spec.vertebra_radius;
+  const double lb = r.d - m.gap, rv = m.spec.vertebra_radius;
   r.inertia = Eigen::Vector3d(r.mass * (3 * rv * rv + lb * lb) / 12, r.mass * (3 * rv * rv + lb * lb) / 12, r.mass * rv * rv / 2);
   r.RB = m.geometry.base_rotation;
   r.pB = m.geometry.base_position;

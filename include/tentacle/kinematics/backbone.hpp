@@ -41,6 +41,11 @@ void backbone(const Eigen::Ref<const Eigen::VectorXd>& s, const Eigen::Ref<const
               const Eigen::Ref<const Eigen::VectorXd>& q, const Vec3& r0,
               Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3>> r);
 
+/// Backbone points from the base frame to the world frame, in place: r_i <- position + rotation r_i
+/// (r as from backbone() with r0 = 0; the base pose of plant.base_pose). The identity pose (rotation
+/// exactly I, position exactly 0) leaves r untouched, bit for bit. No allocation.
+void to_world(const Eigen::Matrix3d& rotation, const Vec3& position, Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3>> r);
+
 /// First derivative d f / ds on a uniform grid of spacing ds, second order everywhere
 /// (central inside, one-sided three-point at both ends). Sizes equal, >= 3. No allocation.
 void derivative(const Eigen::Ref<const Eigen::VectorXd>& f, double ds, Eigen::Ref<Eigen::VectorXd> df);

@@ -7,7 +7,8 @@
 /// The geometry shared with the distributed plant (length l, segment end points, dimension, gravity,
 /// base pose) is NOT here: it is passed to `compile_chain()` as a `ChainGeometry`
 /// (`plant/chain/chain_model.hpp`). Every field below is validated by `validate_chain()`, which names
-/// it `plant.chain.<field>` (nested: `plant.chain.motor.current_limit`).
+/// it `plant.chain.<field>` (nested: `plant.chain.motor.current_limit`), except `links` and
+/// `linear_density`, which a scenario keeps once for both plants as `plant.vertebrae` and `plant.rho_b`.
 ///
 /// Defaults describe a plausible rig for the paper's arm: l = 1 m, 0.8 kg/m, 24 vertebrae in two
 /// segments of 12 (spec §8). The paper gives no rig numbers (spec §8 "Experiment"); the reasons for
@@ -93,21 +94,48 @@ struct ChainIntegratorSpec {
   bool operator==(const ChainIntegratorSpec&) const = default;  ///< field-by-field, exact
 };
 
+/// What the joint springs stand for (docs/chain_plant.md §1, "Joint springs").
+enum class ChainJointSprings {
+  kContinuum,  ///< the chain discretises a continuous backbone of rigidity EI (GJ): interior joints
+               ///< k = EI / d, the clamp joint k = 2 EI / d (it spans half a spacing, from the clamp
+               ///< to the first vertebra's centre). Vertebra i is then the midpoint rule for the
+               ///< continuum angle at its centre (i + 1/2) d, masses at the centres: the polygon
+               ///< converges to the elastica at second order in 1 / N (default)
+  kGiven,      ///< a physical rig with given springs: every bending joint k = joint_stiffness
+               ///< (required > 0), twist GJ / d; EI does not enter the springs. First order in 1 / N
+               ///< as a model of a continuum
+};
+
+/// The auto gap (ChainSpec::gap < 0) as a fraction of the vertebra spacing: the rig's 15 mm at 24 links.
+inline constexpr double kAutoGapFraction = 0.36;
+
+struct ChainSpec;
+/// The face gap in use for a vertebra spacing d: spec.gap, or kAutoGapFraction d when spec.gap < 0. m.
+double chain_gap(const ChainSpec& spec, double spacing);
+
 struct ChainSpec {
-  int links = 24;                ///< N rigid vertebrae (should equal plant.vertebrae), >= 2
+  int links = 24;                ///< N rigid vertebrae, >= 2 (scenario: plant.vertebrae, via chain_spec())
   int joint_dofs = 2;            ///< 3-D only: 2 (universal, bending) or 3 (spherical, + twist)
   // ---- mass ----
   double linear_density = 0.8;   ///< rho_b, vertebra mass = rho_b l / N (hardware lumped in), kg/m, > 0
+                                 ///< (scenario: plant.rho_b, via chain_spec())
   double vertebra_radius = 0.03; ///< outer radius of the (solid-cylinder) vertebra, m, > 0
-  double gap = 0.015;            ///< axial gap between neighbouring vertebra faces (the socket-pivot
+  double gap = -1.0;             ///< axial gap between neighbouring vertebra faces (the socket-pivot
                                  ///< sits in it), m, >= 0 (> 0 with tendons), < spacing; the body length
                                  ///< is spacing - gap. The faces touch at the bending angle
-                                 ///< 2 atan(gap / (2 vertebra_radius)) (0.49 rad: 11.8 rad/m)
+                                 ///< 2 atan(gap / (2 vertebra_radius)) (0.49 rad: 11.8 rad/m).
+                                 ///< < 0 (default) = auto: kAutoGapFraction x spacing (15 mm at N = 24), so
+                                 ///< the default stays valid for every N and the face-contact curvature
+                                 ///< (contact angle / spacing, ~11.8 rad/m) does not change with N
   double tip_mass = 0.0;         ///< payload point mass at the tip, kg, >= 0
   // ---- springs and dampers (per joint, relative rotation of neighbouring vertebrae) ----
-  double EI = 1.5;               ///< bending rigidity, N m^2; joint spring k = EI / spacing, > 0
-  double joint_stiffness = 0.0;  ///< k, N m / rad; > 0 overrides EI / spacing, >= 0
-  double GJ = 1.15;              ///< torsion rigidity (3-DOF joints), N m^2; k_twist = GJ / spacing, > 0
+  ChainJointSprings joint_springs = ChainJointSprings::kContinuum;  ///< how k follows (below)
+  double EI = 1.5;               ///< bending rigidity, N m^2 (continuum: k = EI / spacing, 2 EI / spacing
+                                 ///< at the clamp joint), > 0
+  double joint_stiffness = 0.0;  ///< k of every bending joint, N m / rad: > 0 with joint_springs = given,
+                                 ///< must stay 0 (unset) with continuum
+  double GJ = 1.15;              ///< torsion rigidity (3-DOF joints), N m^2; k_twist = GJ / spacing (continuum:
+                                 ///< 2 GJ / spacing at the clamp joint), > 0
   double joint_damping = 0.75;   ///< viscous joint damping, N m s / rad, >= 0 (5 % in mode 1)
   double drag = 0.0;             ///< absolute angular damping per length (the PDE's b), N s / rad, >= 0
   // ---- actuation, friction, sensing, integration ----
@@ -117,12 +145,9 @@ struct ChainSpec {
   ChainMotorSpec motor;
   ChainThickFilmSpec film;
   ChainIntegratorSpec integrator;
-  // ---- pose (scenario keys plant.chain.*; the distributed plant is always clamped vertical at the origin) ----
+  // ---- gravity (scenario key plant.chain.gravity_direction; the base pose is plant.base_pose, both plants) ----
   std::vector<double> gravity_direction{0.0, 0.0, -1.0};  ///< world direction of gravity (3, non-zero), scaled to
                                                           ///< plant.g; plant.gravity = off switches it off
-  std::vector<double> base_position{0.0, 0.0, 0.0};       ///< world position of the base joint (3), m
-  std::vector<double> base_rotation{0.0, 0.0, 0.0};       ///< world_R_base as a rotation vector (3), rad
-                                                          ///< (2-D: a rotation about Y only)
 
   bool operator==(const ChainSpec&) const = default;  ///< field-by-field, exact
 };

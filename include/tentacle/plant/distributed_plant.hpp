@@ -113,6 +113,11 @@ struct DistributedModel {
   double sigma_c = 1.0;                 ///< c_sign
   std::vector<PlantLayout> layouts;     ///< one per distinct lock pattern (index = layout id)
   std::vector<std::array<ChannelOperator, 2>> ops;  ///< ops[layout][channel]
+  // external loads and a rotated base (plant/loads.hpp, set_distributed_loads); empty / false: none
+  Eigen::Matrix3Xd load_resultant;      ///< R_i: force of every load beyond node i, base coordinates (3 x n_nodes), N
+  bool gravity_in_loads = false;        ///< physical gravity of a rotated base is part of load_resultant
+  Eigen::Matrix3d base_rotation = Eigen::Matrix3d::Identity();  ///< world_R_base (plant.base_pose)
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();      ///< world position of the clamp, m
 };
 
 /// The boundary torque during one step, per channel:

@@ -82,6 +82,14 @@ template <> struct EnumNames<ChainActuator> {
                                                    std::pair{ChainActuator::kTendonIdeal, "tendon_ideal"},
                                                    std::pair{ChainActuator::kTendonMotor, "tendon_motor"});
 };
+template <> struct EnumNames<LoadSpec::Kind> {
+  static constexpr auto table = detail::enum_table(std::pair{LoadSpec::Kind::kPoint, "point"},
+                                                   std::pair{LoadSpec::Kind::kDistributed, "distributed"});
+};
+template <> struct EnumNames<ChainJointSprings> {
+  static constexpr auto table = detail::enum_table(std::pair{ChainJointSprings::kContinuum, "continuum"},
+                                                   std::pair{ChainJointSprings::kGiven, "given"});
+};
 
 template <> struct EnumNames<ControlTiming> {
   static constexpr auto table = detail::enum_table(std::pair{ControlTiming::kSampled, "sampled"},

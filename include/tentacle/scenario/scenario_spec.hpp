@@ -62,6 +62,15 @@ struct InitialShapeSpec {
 };
 
 /// The distributed plant (3.1)-(3.3) and the arm geometry shared by every plant.
+/// Pose of the clamp in the world frame (both plants). The arm's angles (theta, q) and its rest
+/// omega_r = (pi/2, pi/2) are in the base frame; world = position + R(rotation) * base. Physical
+/// gravity and loads act in the world frame (docs/loads.md).
+struct BasePoseSpec {
+  std::vector<double> position{0.0, 0.0, 0.0};  ///< world position of the clamp (3), m
+  std::vector<double> rotation{0.0, 0.0, 0.0};  ///< world_R_base as a rotation vector (3), rad; 2-D: about Y only
+  bool operator==(const BasePoseSpec&) const = default;  ///< field-by-field, exact
+};
+
 struct PlantSpec {
   PlantKind kind = PlantKind::kDistributed;
   double length = 1.0;                      ///< l, m, > 0
@@ -79,6 +88,7 @@ struct PlantSpec {
   int nodes = 96;                           ///< N: grid intervals over [0, l] (N + 1 nodes), >= 8
   InitialShapeSpec initial;
   ChainSpec chain;                          ///< used when kind == kChain (issue 4)
+  BasePoseSpec base_pose;                   ///< the clamp's world pose (both plants; identity = vertical at 0)
 
   bool operator==(const PlantSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
@@ -233,6 +243,17 @@ struct OutputSpec {
   bool operator==(const OutputSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
+/// One external load, constant in time, in the world frame (docs/loads.md).
+struct LoadSpec {
+  enum class Kind { kPoint, kDistributed };
+  Kind kind = Kind::kPoint;
+  double s = -1.0;        ///< point: arc length where the force acts, m, in [0, l]; < 0 = the tip l (default)
+  double s_begin = 0.0;   ///< distributed: start of the loaded interval, m, in [0, l]
+  double s_end = -1.0;    ///< distributed: end, m, in (s_begin, l]; < 0 = the tip l (default)
+  std::vector<double> force{0.0, 0.0, 0.0};  ///< world force (3): N (point) or N/m (distributed)
+  bool operator==(const LoadSpec&) const = default;  ///< field-by-field, exact
+};
+
 struct ScenarioSpec {
   std::string name = "unnamed";
   std::string description;
@@ -243,6 +264,7 @@ struct ScenarioSpec {
   ControllerSpec controller;           ///< defaults for every phase (phases may override fields)
   std::vector<PhaseSpec> phases;
   OutputSpec output;
+  std::vector<LoadSpec> loads;         ///< external loads on the arm (both plants), constant in time
 
   bool operator==(const ScenarioSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };

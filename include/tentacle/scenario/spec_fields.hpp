@@ -12,15 +12,26 @@
 ///   v.value(key, x)      a leaf: double, int, unsigned long long, bool, std::string, Channels,
 ///                        std::vector<double>, std::vector<int>, or a NamedEnum (enum_names.hpp);
 ///   v.section(key, sub)  a nested struct; the visitor recurses with describe(child_visitor, sub);
-///   v.list(key, items)   a list of structs (only `phases`, a std::vector<PhaseSpec>).
+///   v.list(key, items)   a list of structs: `phases` (std::vector<PhaseSpec>) and `loads`
+///                        (std::vector<LoadSpec>);
+///   retired(v, key, use) a key that was removed: calls v.retired(key, use) if the visitor has it
+///                        (the reader: an error naming `use`, the field that replaced it; the
+///                        override path checker: a known leaf, so the reader reports it); others skip.
 /// Plain C++, no YAML, so validate() (scenario layer) can use it as well.
 
 #include <concepts>
+#include <string_view>
 #include <type_traits>
 
 #include "tentacle/scenario/scenario_spec.hpp"
 
 namespace tentacle {
+
+/// A removed key (see the file comment): only visitors with a retired(key, use) member see it.
+template <class V>
+void retired(V& v, std::string_view key, std::string_view use) {
+  if constexpr (requires { v.retired(key, use); }) v.retired(key, use);
+}
 
 /// S is T or const T: one describe() serves readers (mutable) and writers (const).
 template <class S, class T>
@@ -96,12 +107,13 @@ void describe(V& v, S& p) {
 
 template <class V, SpecOf<ChainSpec> S>
 void describe(V& v, S& p) {
-  v.value("links", p.links);
+  retired(v, "links", "plant.vertebrae");  // one field for both plants (chain_spec() fills links)
   v.value("joint_dofs", p.joint_dofs);
-  v.value("linear_density", p.linear_density);
+  retired(v, "linear_density", "plant.rho_b");
   v.value("vertebra_radius", p.vertebra_radius);
   v.value("gap", p.gap);
   v.value("tip_mass", p.tip_mass);
+  v.value("joint_springs", p.joint_springs);
   v.value("EI", p.EI);
   v.value("joint_stiffness", p.joint_stiffness);
   v.value("GJ", p.GJ);
@@ -114,8 +126,14 @@ void describe(V& v, S& p) {
   v.section("film", p.film);
   v.section("integrator", p.integrator);
   v.value("gravity_direction", p.gravity_direction);
-  v.value("base_position", p.base_position);
-  v.value("base_rotation", p.base_rotation);
+  retired(v, "base_position", "plant.base_pose.position");
+  retired(v, "base_rotation", "plant.base_pose.rotation");
+}
+
+template <class V, SpecOf<BasePoseSpec> S>
+void describe(V& v, S& p) {
+  v.value("position", p.position);
+  v.value("rotation", p.rotation);
 }
 
 template <class V, SpecOf<PlantSpec> S>
@@ -136,6 +154,7 @@ void describe(V& v, S& p) {
   v.value("nodes", p.nodes);
   v.section("initial", p.initial);
   v.section("chain", p.chain);
+  v.section("base_pose", p.base_pose);
 }
 
 template <class V, SpecOf<IntegratorSpec> S>
@@ -243,6 +262,15 @@ void describe(V& v, S& p) {
   v.value("cylinder_radius", p.cylinder_radius);
 }
 
+template <class V, SpecOf<LoadSpec> S>
+void describe(V& v, S& p) {
+  v.value("kind", p.kind);
+  v.value("s", p.s);
+  v.value("s_begin", p.s_begin);
+  v.value("s_end", p.s_end);
+  v.value("force", p.force);
+}
+
 template <class V, SpecOf<ScenarioSpec> S>
 void describe(V& v, S& p) {
   v.value("name", p.name);
@@ -254,6 +282,7 @@ void describe(V& v, S& p) {
   v.section("controller", p.controller);
   v.list("phases", p.phases);
   v.section("output", p.output);
+  v.list("loads", p.loads);
 }
 
 }  // namespace tentacle

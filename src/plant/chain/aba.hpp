@@ -64,12 +64,18 @@ void aba_kinematics(const ChainModel& m, ChainData::Work& w, const Eigen::Vector
   }
 }
 
-/// Adds the external tip couple (base coordinates, w.tip_couple) and the absolute drag to pA.
+/// Adds the external tip couple (base coordinates, w.tip_couple), the external loads (constant world
+/// forces on the vertebrae, ChainModel::load_force / load_lever) and the absolute drag to pA.
 template <class S>
 void aba_external(const ChainModel& m, ChainData::Work& w) {
   auto A = arrays(m, w, S{});
   const int last = m.n_dof - 1;
   A.pA[last] -= S::couple(w.tip_couple, w.R[last]);
+  if (!m.load_force.empty())
+    for (int i = 0; i < m.n_links; ++i) {
+      const int k = i * m.dofs_per_joint + m.dofs_per_joint - 1;  // the vertebra's body frame
+      A.pA[k] -= S::load(m.load_force[i], m.load_lever[i], w.R[k]);
+    }
   const double c = m.spec.drag * m.spacing;
   if (c > 0.0)
     for (int k = m.dofs_per_joint - 1; k < m.n_dof; k += m.dofs_per_joint) A.pA[k] -= S::angular_drag(A.v[k], c);

@@ -19,8 +19,8 @@ Diagnostics validate_chain_pose(const PlantSpec& plant) {
   const ChainSpec& c = plant.chain;
   const std::pair<const char*, const std::vector<double>*> items[] = {
       {"plant.chain.gravity_direction", &c.gravity_direction},
-      {"plant.chain.base_position", &c.base_position},
-      {"plant.chain.base_rotation", &c.base_rotation}};
+      {"plant.base_pose.position", &plant.base_pose.position},
+      {"plant.base_pose.rotation", &plant.base_pose.rotation}};
   for (const auto& [name, v] : items)
     if (v->size() != 3) d.add(name, vec_text(*v), "must have 3 components (x, y, z)");
   if (c.gravity_direction.size() == 3 &&
@@ -29,7 +29,14 @@ Diagnostics validate_chain_pose(const PlantSpec& plant) {
   return d;
 }
 
-ChainGeometry chain_geometry(const PlantSpec& plant) {
+ChainSpec chain_spec(const PlantSpec& plant) {
+  ChainSpec c = plant.chain;
+  c.links = plant.vertebrae;
+  c.linear_density = plant.rho_b;
+  return c;
+}
+
+ChainGeometry chain_geometry(const PlantSpec& plant, const std::vector<LoadSpec>& loads) {
   if (!validate_chain_pose(plant).ok()) throw std::invalid_argument("chain_geometry: invalid pose vectors");
   const ChainSpec& c = plant.chain;
   ChainGeometry g;
@@ -38,10 +45,10 @@ ChainGeometry chain_geometry(const PlantSpec& plant) {
   g.dimension = plant.dimension;
   const Eigen::Vector3d dir(c.gravity_direction[0], c.gravity_direction[1], c.gravity_direction[2]);
   g.gravity = plant.gravity == GravityModel::kOff ? Eigen::Vector3d::Zero() : Eigen::Vector3d(plant.g * dir.normalized());
-  g.base_position = Eigen::Vector3d(c.base_position[0], c.base_position[1], c.base_position[2]);
-  const Eigen::Vector3d rv(c.base_rotation[0], c.base_rotation[1], c.base_rotation[2]);
-  const double angle = rv.norm();
-  g.base_rotation = angle > 0 ? Eigen::AngleAxisd(angle, rv / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  const auto& bp = plant.base_pose.position;
+  g.base_position = Eigen::Vector3d(bp[0], bp[1], bp[2]);
+  g.base_rotation = rotation_from_vector(plant.base_pose.rotation);
+  g.loads = resolve_loads(loads, plant.length);
   return g;
 }
 

@@ -7,6 +7,8 @@
 
 namespace tentacle {
 
+double chain_gap(const ChainSpec& spec, double spacing) { return spec.gap < 0.0 ? kAutoGapFraction * spacing : spec.gap; }
+
 ChainModel compile_chain(const ChainSpec& spec, const ChainGeometry& geometry) {
   Diagnostics d = validate_chain(spec, geometry);
   if (!d.ok()) throw InputError(std::move(d));
@@ -23,15 +25,19 @@ ChainModel compile_chain(const ChainSpec& spec, const ChainGeometry& geometry) {
   m.n_segments = static_cast<int>(geometry.segments.size());
   m.spacing = geometry.length / spec.links;
   m.gravity_base = geometry.base_rotation.transpose() * geometry.gravity;
-  m.contact_angle = 2.0 * std::atan(spec.gap / (2.0 * spec.vertebra_radius));
+  m.gap = chain_gap(spec, m.spacing);
+  m.contact_angle = 2.0 * std::atan(m.gap / (2.0 * spec.vertebra_radius));
 
   // Vertebra: solid cylinder of length d - gap, mass rho_b d, COM at mid-spacing.
-  const double d_body = m.spacing - spec.gap, r = spec.vertebra_radius;
+  const double d_body = m.spacing - m.gap, r = spec.vertebra_radius;
   m.vertebra_mass = spec.linear_density * m.spacing;
   const double jt = m.vertebra_mass * (3.0 * r * r + d_body * d_body) / 12.0;
   m.vertebra_inertia = Eigen::Vector3d(jt, jt, 0.5 * m.vertebra_mass * r * r);
 
-  const double k_bend = spec.joint_stiffness > 0.0 ? spec.joint_stiffness : spec.EI / m.spacing;
+  // Joint springs (chain_spec.hpp, ChainJointSprings): continuum doubles the clamp joint (half a
+  // spacing from the clamp to the first vertebra centre), given keeps the rig's springs.
+  const bool continuum = spec.joint_springs == ChainJointSprings::kContinuum;
+  const double k_bend = continuum ? spec.EI / m.spacing : spec.joint_stiffness;
   const double k_twist = spec.GJ / m.spacing;
   m.dof_joint.resize(m.n_dof);
   m.dof_axis.resize(m.n_dof);
@@ -40,7 +46,7 @@ ChainModel compile_chain(const ChainSpec& spec, const ChainGeometry& geometry) {
   for (int k = 0; k < m.n_dof; ++k) {
     m.dof_joint[k] = k / m.dofs_per_joint;
     m.dof_axis[k] = k % m.dofs_per_joint;
-    m.stiffness(k) = m.dof_axis[k] == 2 ? k_twist : k_bend;
+    m.stiffness(k) = (m.dof_axis[k] == 2 ? k_twist : k_bend) * (continuum && m.dof_joint[k] == 0 ? 2.0 : 1.0);
     m.damping(k) = spec.joint_damping;
   }
 
@@ -84,6 +90,29 @@ ChainModel compile_chain(const ChainSpec& spec, const ChainGeometry& geometry) {
     m.film_upper[k] = m.last_link[k];
     const double a = m.s_end[m.last_link[k]] - 0.5 * m.spacing - m.film_length;
     m.film_lower[k] = std::max(0, static_cast<int>(std::floor(a / m.spacing + 1e-9)));
+  }
+
+  // Loads: per vertebra, the force sum F_i and its first moment G_i = sum z F along the vertebra axis.
+  if (!geometry.loads.empty()) {
+    m.load_force.assign(m.n_links, Eigen::Vector3d::Zero());
+    m.load_lever.assign(m.n_links, Eigen::Vector3d::Zero());
+    const Eigen::Matrix3d rt = geometry.base_rotation.transpose();
+    const auto vertebra_at = [&](double s) { return std::clamp(static_cast<int>(std::floor(s / m.spacing)), 0, m.n_links - 1); };
+    for (const ArmLoad& a : geometry.loads) {
+      const Eigen::Vector3d f = rt * a.force;
+      if (!a.distributed) {
+        const int i = vertebra_at(a.s_begin);
+        m.load_force[i] += f;
+        m.load_lever[i] += (a.s_begin - m.s_start[i]) * f;
+        continue;
+      }
+      for (int i = vertebra_at(a.s_begin); i <= vertebra_at(a.s_end); ++i) {
+        const double lo = std::max(a.s_begin, m.s_start[i]), hi = std::min(a.s_end, m.s_end[i]);
+        if (!(hi > lo)) continue;
+        m.load_force[i] += (hi - lo) * f;
+        m.load_lever[i] += (hi - lo) * (0.5 * (lo + hi) - m.s_start[i]) * f;
+      }
+    }
   }
 
   // Cables: theta pair on the base -X / +X sides, q pair (3-D) on the -Y / +Y sides.

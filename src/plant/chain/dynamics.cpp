@@ -31,6 +31,10 @@ ChainEnergy chain_energy(const ChainModel& m, ChainData& d) {
   }
   const int last = m.n_dof - 1;
   e.gravity -= m.spec.tip_mass * m.gravity_base.dot(w.p[last] + w.R[last].col(2) * m.spacing);
+  for (std::size_t i = 0; i < m.load_force.size(); ++i) {  // constant forces: V = -F . x
+    const int k = static_cast<int>(i) * n + n - 1;
+    e.gravity -= m.load_force[i].dot(w.p[k]) + w.R[k].col(2).dot(m.load_lever[i]);
+  }
   e.elastic = 0.5 * (m.stiffness.array() * d.q.array().square()).sum();
   return e;
 }

@@ -64,6 +64,12 @@ struct Planar {
   // A body couple n (base coordinates, 3-D) in body coordinates, as a force vector.
   static Vec couple(const Eigen::Vector3d& n_base, const Eigen::Matrix3d&) { return Vec(-n_base.y(), 0, 0); }
   static Vec angular_drag(const Vec& v, double c) { return Vec(-c * v(0), 0, 0); }
+  // Forces f_j (base coordinates) at heights z_j on the body axis, given as F = sum f_j and G = sum z_j f_j:
+  // body force (n, f_x, f_z) with n = -(R^T G)_x (the moment e_z x R^T G about -Y).
+  static Vec load(const Eigen::Vector3d& f_base, const Eigen::Vector3d& g_base, const Eigen::Matrix3d& r_base_body) {
+    const Eigen::Vector3d f = r_base_body.transpose() * f_base, g = r_base_body.transpose() * g_base;
+    return Vec(-g.x(), f.x(), f.z());
+  }
 };
 
 struct Spatial {
@@ -106,6 +112,12 @@ struct Spatial {
   static Vec angular_drag(const Vec& v, double c) {
     Vec f = Vec::Zero();
     f.head<3>() = -c * v.head<3>();
+    return f;
+  }
+  static Vec load(const Eigen::Vector3d& f_base, const Eigen::Vector3d& g_base, const Eigen::Matrix3d& r_base_body) {
+    Vec f;
+    f.tail<3>() = r_base_body.transpose() * f_base;
+    f.head<3>() = Eigen::Vector3d::UnitZ().cross(r_base_body.transpose() * g_base);
     return f;
   }
 };

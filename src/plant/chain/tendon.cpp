@@ -11,7 +11,7 @@
 namespace tentacle::chain_internal {
 
 void cable_jacobian(const ChainModel& m, const Eigen::VectorXd& q, Eigen::MatrixXd& jac) {
-  const double g2 = 0.5 * m.spec.gap;
+  const double g2 = 0.5 * m.gap;
   const int n = m.dofs_per_joint;
   for (int j = 0; j < m.n_links; ++j) {
     // Axes of the joint's DOFs in the parent frame, and the relative rotation.

@@ -50,15 +50,21 @@ Diagnostics validate_chain(const ChainSpec& c, const ChainGeometry& g) {
   Diagnostics d;
   check_geometry(g, d);
   Checker ck{d, "plant.chain."};
-  if (c.links < 2) d.add("plant.chain.links", std::to_string(c.links), "must be >= 2");
+  if (c.links < 2) d.add("plant.vertebrae", std::to_string(c.links), "must be >= 2 (the chain's rigid links)");
   if (c.joint_dofs != 2 && c.joint_dofs != 3)
     d.add("plant.chain.joint_dofs", std::to_string(c.joint_dofs), "must be 2 (universal) or 3 (spherical)");
-  ck.positive("linear_density", c.linear_density);
+  if (!(c.linear_density > 0.0) || !std::isfinite(c.linear_density))
+    d.add("plant.rho_b", format_number(c.linear_density), "must be > 0 (the chain's linear density)");
   ck.positive("vertebra_radius", c.vertebra_radius);
-  ck.nonnegative("gap", c.gap);
+  if (std::isnan(c.gap)) d.add("plant.chain.gap", format_number(c.gap), "must be a number (>= 0, or < 0 for auto)");
   ck.nonnegative("tip_mass", c.tip_mass);
   ck.positive("EI", c.EI);
-  ck.nonnegative("joint_stiffness", c.joint_stiffness);
+  if (c.joint_springs == ChainJointSprings::kGiven)
+    ck.positive("joint_stiffness", c.joint_stiffness);
+  else if (c.joint_stiffness != 0.0)
+    d.add("plant.chain.joint_stiffness", format_number(c.joint_stiffness),
+          "must be 0 (unset) with plant.chain.joint_springs = continuum (springs from EI); "
+          "set plant.chain.joint_springs = given for a rig with given joint springs");
   ck.positive("GJ", c.GJ);
   ck.nonnegative("joint_damping", c.joint_damping);
   ck.nonnegative("drag", c.drag);
@@ -66,8 +72,8 @@ Diagnostics validate_chain(const ChainSpec& c, const ChainGeometry& g) {
   const bool geometry_ok = g.length > 0.0 && std::isfinite(g.length) && c.links >= 2;
   const double spacing = geometry_ok ? g.length / c.links : 0.0;
   if (geometry_ok) {
-    if (c.gap >= spacing)
-      d.add("plant.chain.gap", format_number(c.gap), "must be < the vertebra spacing plant.length / plant.chain.links = " + format_number(spacing));
+    if (chain_gap(c, spacing) >= spacing)
+      d.add("plant.chain.gap", format_number(c.gap), "must be < the vertebra spacing plant.length / plant.vertebrae = " + format_number(spacing));
     // Segments are whole vertebrae: every end point on a joint.
     for (std::size_t i = 0; i < g.segments.size(); ++i) {
       const double n = g.segments[i] / spacing;
@@ -89,12 +95,14 @@ Diagnostics validate_chain(const ChainSpec& c, const ChainGeometry& g) {
     d.add("plant.chain.pneumatic.mu_static", format_number(p.mu_static),
           "must be >= plant.chain.pneumatic.mu_kinetic = " + format_number(p.mu_kinetic));
 
+  // Cables exist only with tendons: the ideal tip couple does not check their geometry.
+  const bool tendons = c.actuator != ChainActuator::kTipCouple;
   Checker td{d, "plant.chain.tendon."};
-  td.positive("cable_radius", c.tendon.cable_radius);
+  if (tendons) td.positive("cable_radius", c.tendon.cable_radius);
   td.nonnegative("pretension", c.tendon.pretension);
-  if (c.actuator != ChainActuator::kTipCouple && !(c.gap > 0.0))
+  if (tendons && geometry_ok && !(chain_gap(c, spacing) > 0.0))
     d.add("plant.chain.gap", format_number(c.gap), "must be > 0 with tendons (the cable spans the gap between holes)");
-  if (c.tendon.cable_radius >= c.vertebra_radius && c.vertebra_radius > 0.0)
+  if (tendons && c.tendon.cable_radius >= c.vertebra_radius && c.vertebra_radius > 0.0)
     d.add("plant.chain.tendon.cable_radius", format_number(c.tendon.cable_radius),
           "must be < plant.chain.vertebra_radius = " + format_number(c.vertebra_radius) + " (holes inside the vertebra)");
 

@@ -15,8 +15,10 @@
 ///   singular only at |b| = pi/2, far beyond any vertebra joint). 2-D: one hinge per joint (axis 0).
 ///   Rest (all angles 0) is straight along the base's +Z; with the identity base pose that is the
 ///   paper's rest omega_r = (pi/2, pi/2) along world +Z.
-/// - Each DOF has a linear spring k (EI / d, twist GJ / d) and damper; the dynamics are solved by the
-///   articulated-body algorithm, O(N) (chain_step.hpp).
+/// - Each DOF has a linear spring k and damper: spec.joint_springs = continuum: EI / d (twist GJ / d),
+///   doubled on the clamp joint (half a spacing from the clamp to the first vertebra centre), so the
+///   chain is a second-order discretisation of the elastica; given: spec.joint_stiffness on every
+///   bending joint. The dynamics are solved by the articulated-body algorithm, O(N) (chain_step.hpp).
 ///
 /// Frames: "world" is the scenario frame of (2.2); "base" is the frame of the clamp, world_p =
 /// base_position + base_rotation * base_p. 2-D models live in the base XZ plane.
@@ -27,6 +29,7 @@
 
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/plant/chain_spec.hpp"
+#include "tentacle/plant/loads.hpp"
 
 namespace tentacle {
 
@@ -41,6 +44,10 @@ struct ChainGeometry {
   Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  ///< world position of joint 0, m
   Eigen::Matrix3d base_rotation = Eigen::Matrix3d::Identity();  ///< world_R_base, proper rotation;
                                               ///< 2-D: must keep the Y axis (a rotation about Y)
+  std::vector<ArmLoad> loads;                 ///< external world-frame forces (plant/loads.hpp): each acts on
+                                              ///< the vertebra holding its arc length, at that point of the
+                                              ///< vertebra's axis (distributed: per vertebra, the resultant at
+                                              ///< the centre of the loaded part); s in [0, l]
 };
 
 /// Every problem of (spec, geometry), each "field = value: rule". Chain fields are named
@@ -59,6 +66,7 @@ struct ChainModel {
   int n_segments = 0;             ///< K
   int n_cables = 0;               ///< 2 (2-D: theta pair) or 4 (3-D: theta pair, q pair); 0 for kTipCouple
   double spacing = 0.0;           ///< d = l / N, m
+  double gap = 0.0;               ///< face gap in use, chain_gap(spec, spacing), m
   double vertebra_mass = 0.0;     ///< rho_b d, kg
   Eigen::Vector3d vertebra_inertia = Eigen::Vector3d::Zero();  ///< principal moments about the COM
                                   ///< (x, y, z = axis), solid cylinder of length d - gap, kg m^2
@@ -88,6 +96,11 @@ struct ChainModel {
   std::vector<Eigen::Vector2d> cable_hole;
   std::vector<int> cable_channel; ///< 0 theta, 1 q
   std::vector<int> cable_side;    ///< +1 pulls for positive channel torque, -1 for negative
+
+  // ---- external loads per vertebra (size n_links; empty without loads), base coordinates ----
+  std::vector<Eigen::Vector3d> load_force;   ///< F_i: sum of the forces on vertebra i, N
+  std::vector<Eigen::Vector3d> load_lever;   ///< G_i: sum of z_j F_j, z_j the point's height above joint i, N m;
+                                             ///< the moment about joint i is e_z x (R_i^T G_i) in body coordinates
 
   // ---- precomputed spatial inertia of each DOF body (only the vertebra's last DOF has mass) ----
   std::vector<Eigen::Matrix3d> inertia_planar;                  ///< 2-D: (omega, x, z) form, else empty

@@ -56,7 +56,8 @@ void chain_set_state(const ChainModel& model, ChainData& data, const Eigen::Vect
 Eigen::VectorXd chain_configuration_from_angles(const ChainModel& model, const std::vector<double>& theta,
                                                 const std::vector<double>& q);
 
-/// Energy of the current state, J: kinetic; gravitational -sum_i m_i g . (r_com,i - base_position);
+/// Energy of the current state, J: kinetic; gravitational -sum_i m_i g . (r_com,i - base_position),
+/// plus the potential -sum_j F_j . (r_j - base_position) of the external loads (in `gravity`);
 /// elastic 1/2 sum k q^2 (springs). Conserved by the dynamics when damping, friction and actuation
 /// are off.
 struct ChainEnergy {
