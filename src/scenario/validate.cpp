@@ -281,7 +281,7 @@ void check_base_pose_and_loads(Diagnostics& d, const Context& c) {
     if (pose.rotation.size() != 3) d.add("plant.base_pose.rotation", list_text(pose.rotation), "must have 3 components (x, y, z)");
   }
   if (pose.rotation.size() == 3 && std::hypot(pose.rotation[0], pose.rotation[1], pose.rotation[2]) > 0.0) {
-    if (p.dimension == 2 && (pose.rotation[0] != 0.0 || pose.rotation[2] != 0.0))
+    if (p.kind != PlantKind::kChain && p.dimension == 2 && (pose.rotation[0] != 0.0 || pose.rotation[2] != 0.0))
       d.add("plant.base_pose.rotation", list_text(pose.rotation), "2-D arms move in the XZ plane: only a rotation about Y, [0, a, 0]");
     if (p.kind == PlantKind::kDistributed && p.gravity == GravityModel::kPaper)
       d.add("plant.base_pose.rotation", list_text(pose.rotation),

@@ -95,9 +95,9 @@ TEST(ChainValidate, AutoGapScalesWithTheSpacingAndTheTipCoupleHasNoCables) {
 TEST(ChainValidate, PlanarBaseMustKeepTheYAxis) {
   ChainGeometry g;
   g.base_rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  EXPECT_TRUE(has(validate_chain(ChainSpec{}, g), "plant.base_rotation: 2-D chains move in the XZ plane: the rotation must keep the Y axis"));
+  EXPECT_TRUE(has(validate_chain(ChainSpec{}, g), "plant.base_pose.rotation: 2-D chains move in the XZ plane: the rotation must keep the Y axis"));
   g.base_rotation(0, 0) = 2.0;
-  EXPECT_TRUE(has(validate_chain(ChainSpec{}, g), "plant.base_rotation: must be a proper rotation matrix (R^T R = I, det R = +1)"));
+  EXPECT_TRUE(has(validate_chain(ChainSpec{}, g), "plant.base_pose.rotation: must be a proper rotation matrix (R^T R = I, det R = +1)"));
 }
 
 TEST(ChainValidate, CompileThrowsTheListAndStepRejectsMisuse) {

@@ -47,7 +47,11 @@ ScenarioSpec everything_changed() {
   p.nodes = 120;
   p.initial = {InitialShapeSpec::Kind::kTable, {1.5, -2.5}, 3, {0.25, -0.125}, {0, 0.1, 1.0 / 3.0},
                {1.5, 1.4, 1.3}, {1.6, 1.7, 1.8}};
-  p.chain.links = 7;
+  p.chain.joint_springs = ChainJointSprings::kGiven;
+  p.chain.joint_stiffness = 7.0;
+  p.base_pose = {{0.1, 0.2, 0.3}, {0.0, 1.0 / 3.0, 0.0}};
+  s.loads = {{LoadSpec::Kind::kPoint, 0.25, 0.0, -1.0, {1.0, 2.0, 3.0}},
+             {LoadSpec::Kind::kDistributed, -1.0, 0.1, 0.9, {0.0, 0.0, -2.5}}};
   s.integrator = {IntegratorScheme::kRk4, 2e-4, 55.5};
   auto& a = s.sensors.angle_network;
   a.enabled = false;

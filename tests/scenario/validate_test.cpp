@@ -41,10 +41,9 @@ TEST(Validate, PlantKindChainRunsTheChainsOwnRules) {
   ScenarioSpec s = base_spec();
   s.plant.kind = PlantKind::kChain;
   EXPECT_EQ(problems(s), "");  // the default rig is valid
-  s.plant.chain.links = 1;
-  s.plant.vertebrae = 1;
+  s.plant.vertebrae = 1;  // the chain's link count (plant.chain.links was removed)
   const std::string p = problems(s);
-  EXPECT_NE(p.find("plant.chain.links = 1: must be >= 2"), std::string::npos) << p;
+  EXPECT_NE(p.find("plant.vertebrae = 1: must be >= 2 (the chain's rigid links)"), std::string::npos) << p;
 }
 
 TEST(Validate, SegmentEndsMustLieOnGridNodes) {

@@ -36,12 +36,12 @@ void check_geometry(const ChainGeometry& g, Diagnostics& d) {
     d.add("plant.segments[" + std::to_string(g.segments.size() - 1) + "]", format_number(g.segments.back()),
           "the last segment end must equal plant.length = " + format_number(g.length));
   if (!g.gravity.allFinite()) d.add("plant.gravity", "", "must be finite");
-  if (!g.base_position.allFinite()) d.add("plant.base_position", "", "must be finite");
+  if (!g.base_position.allFinite()) d.add("plant.base_pose.position", "", "must be finite");
   const Eigen::Matrix3d& r = g.base_rotation;
   if (!r.allFinite() || (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-9 || r.determinant() < 0.0)
-    d.add("plant.base_rotation", "", "must be a proper rotation matrix (R^T R = I, det R = +1)");
+    d.add("plant.base_pose.rotation", "", "must be a proper rotation matrix (R^T R = I, det R = +1)");
   else if (g.dimension == 2 && (r.col(1) - Eigen::Vector3d::UnitY()).norm() > 1e-9)
-    d.add("plant.base_rotation", "", "2-D chains move in the XZ plane: the rotation must keep the Y axis");
+    d.add("plant.base_pose.rotation", "", "2-D chains move in the XZ plane: the rotation must keep the Y axis");
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ struct ChainGeometry {
 
 /// Every problem of (spec, geometry), each "field = value: rule". Chain fields are named
 /// `plant.chain.<field>`, geometry fields `plant.length`, `plant.segments[i]`, `plant.dimension`,
-/// `plant.gravity`, `plant.base_rotation`. Never throws.
+/// `plant.gravity`, `plant.base_pose.rotation`. Never throws.
 Diagnostics validate_chain(const ChainSpec& spec, const ChainGeometry& geometry);
 
 /// Compiled chain. Sizes: n_links vertebrae, n_joints = n_links, n_dof = n_links * dofs_per_joint.
