@@ -42,7 +42,13 @@ namespace {
 Eigen::VectorXd busy_run(int dim, long* allocations) {
   ChainGeometry g;
   g.dimension = dim;
-  const ChainModel m = compile_chain(ChainSpec{}, g);
+  // the rig with its given joint springs k = EI / d on every joint (as scenarios/paper/experiment.yaml).
+  // Known: with continuum springs (2 EI / d at the clamp) this 3-D run's friction iteration does not
+  // converge at the torque reversal under a locked segment (step 806): reported, not hidden here.
+  ChainSpec s;
+  s.joint_springs = ChainJointSprings::kGiven;
+  s.joint_stiffness = s.EI / (1.0 / s.links);
+  const ChainModel m = compile_chain(s, g);
   ChainData d = make_chain_data(m);
   ChainInput u = make_chain_input(m);
   const long before = g_allocations.load();

@@ -78,6 +78,8 @@ double energy_drift(int dim, int dofs, double dt, double duration) {
   ChainSpec spec;
   spec.links = 12;
   spec.joint_dofs = dofs;
+  spec.joint_springs = ChainJointSprings::kGiven;  // equal springs: the mode frequencies quoted below
+  spec.joint_stiffness = spec.EI * spec.links;
   spec.joint_damping = 0.0;
   spec.actuator = ChainActuator::kTipCouple;
   spec.integrator.max_substep = dt;

@@ -106,9 +106,10 @@ struct ModeCheck {
   double predicted, measured;
 };
 
-ModeCheck vibrate(int dim, bool gravity, int mode, int links = 24) {
+ModeCheck vibrate(int dim, bool gravity, int mode, int links = 24, double radius = 0.03) {
   ChainSpec s;
   s.links = links;
+  s.vertebra_radius = radius;
   s.gap = 0.25 / links;
   s.joint_damping = 0.0;
   s.actuator = ChainActuator::kTipCouple;
@@ -169,11 +170,13 @@ TEST(ChainVibration, SpatialEigenfrequenciesWithGravity) {
 }
 
 TEST(ChainVibration, FirstModeTendsToTheContinuumCantileverMode) {
-  // Without gravity, omega_1 -> 1.8751^2 sqrt(EI / (rho l^4)) (Euler-Bernoulli) at first order in
-  // 1 / N, like the statics (the base joint turns the first vertebra).
-  const double continuum = 1.8751 * 1.8751 * std::sqrt(1.5 / 0.8);
-  const double e24 = std::abs(vibrate(2, false, 0, 24).measured / continuum - 1.0);
-  const double e48 = std::abs(vibrate(2, false, 0, 48).measured / continuum - 1.0);
-  EXPECT_LT(e24, 0.05);
-  EXPECT_NEAR(std::log2(e24 / e48), 1.0, 0.15);
+  // Without gravity, omega_1 -> 1.8751^2 sqrt(EI / (rho l^4)) (Euler-Bernoulli) at second order in
+  // 1 / N with continuum springs. Thin vertebrae (radius 2 mm): the cylinders' rotary inertia, which
+  // Euler-Bernoulli neglects, would otherwise leave an N-independent offset of ~1e-3.
+  const double continuum = 1.87510407 * 1.87510407 * std::sqrt(1.5 / 0.8);
+  const double e24 = std::abs(vibrate(2, false, 0, 24, 0.002).measured / continuum - 1.0);
+  const double e48 = std::abs(vibrate(2, false, 0, 48, 0.002).measured / continuum - 1.0);
+  std::printf("omega_1 relative error: N = 24 %.3e, N = 48 %.3e\n", e24, e48);
+  EXPECT_LT(e24, 0.005);
+  EXPECT_NEAR(std::log2(e24 / e48), 2.0, 0.2);
 }
