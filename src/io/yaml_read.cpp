@@ -152,16 +152,27 @@ class Reader {
     if (n) read_map(n, path(key), sub, d_);
   }
 
-  void list(std::string_view key, std::vector<PhaseSpec>& phases) {
+  // A list of structs; phases merge the scenario-level controller into each item, other lists do not.
+  template <class S>
+  void list(std::string_view key, std::vector<S>& items) {
+    constexpr bool phases = std::is_same_v<S, PhaseSpec>;
     const YAML::Node n = take(key);
     if (!n) return;
-    if (!n.IsSequence()) return d_.add(path(key), node_text(n), "must be a list of phase maps");
-    // the scenario-level controller, restricted to its schema keys once (linear however many phases)
-    const Schema& schema = *scenario_schema().find("controller")->sub;
-    const YAML::Node base = merge_maps(map_["controller"], YAML::Node(YAML::NodeType::Undefined), schema);
-    phases.assign(n.size(), PhaseSpec{});
+    if (!n.IsSequence()) return d_.add(path(key), node_text(n), phases ? "must be a list of phase maps" : "must be a list of maps");
+    // phases: the scenario-level controller, restricted to its schema keys once (linear however many phases)
+    YAML::Node base(YAML::NodeType::Undefined);
+    if constexpr (phases) {
+      const Schema& schema = *scenario_schema().find("controller")->sub;
+      base = merge_maps(map_["controller"], YAML::Node(YAML::NodeType::Undefined), schema);
+    }
+    items.assign(n.size(), S{});
     for (std::size_t i = 0; i < n.size(); ++i)
-      read_map(n[i], path(key) + "[" + std::to_string(i) + "]", phases[i], d_, &base);
+      read_map(n[i], path(key) + "[" + std::to_string(i) + "]", items[i], d_, phases ? &base : nullptr);
+  }
+
+  // A removed key (spec_fields.hpp retired()): present is an error naming its replacement.
+  void retired(std::string_view key, std::string_view use) {
+    if (const YAML::Node n = take(key); n) d_.add(path(key), node_text(n), "was removed: use " + std::string(use));
   }
 
   // Reads `node` (a map, or null for "all defaults") into `s` under the dotted `path`.

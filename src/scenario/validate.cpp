@@ -90,15 +90,15 @@ void check_plant(Diagnostics& d, const Context& c) {
     // the chain's own rules (plant/chain/chain_model.hpp), once its pose vectors are usable and its size bounded
     const Diagnostics pose = validate_chain_pose(p);
     d.append(pose);
-    const bool links_ok = p.chain.links < 0 || static_cast<unsigned long long>(p.chain.links) <= c.spec.limits.max_links;
+    const bool links_ok = p.vertebrae < 0 || static_cast<unsigned long long>(p.vertebrae) <= c.spec.limits.max_links;
     if (!links_ok)
-      d.add("plant.chain.links", std::to_string(p.chain.links),
-            "must be <= limits.max_links = " + std::to_string(c.spec.limits.max_links));
-    check_gravity_direction(d, p.chain.gravity_direction);
-    if (pose.ok() && links_ok && c.l_ok && !p.segments.empty()) d.append(validate_chain(p.chain, chain_geometry(p)));
-    if (p.chain.links != p.vertebrae)
       d.add("plant.vertebrae", std::to_string(p.vertebrae),
-            "must equal plant.chain.links = " + std::to_string(p.chain.links) + " (one vertebra per rigid link)");
+            "must be <= limits.max_links = " + std::to_string(c.spec.limits.max_links) + " (the chain's rigid links)");
+    check_gravity_direction(d, p.chain.gravity_direction);
+    if (pose.ok() && links_ok && c.l_ok && !p.segments.empty()) {
+      const bool loads_ok = std::all_of(c.spec.loads.begin(), c.spec.loads.end(), [](const LoadSpec& x) { return x.force.size() == 3; });
+      d.append(validate_chain(chain_spec(p), chain_geometry(p, loads_ok ? c.spec.loads : std::vector<LoadSpec>{})));
+    }
   }
   positive(d, "plant.length", p.length);
   if (p.dimension != 2 && p.dimension != 3) d.add("plant.dimension", std::to_string(p.dimension), "must be 2 or 3");
@@ -309,8 +309,13 @@ void check_phases(Diagnostics& d, const Context& c) {
     if (!ph.pressure.empty() && static_cast<int>(ph.pressure.size()) != K)
       d.add(p + ".pressure", list_text(ph.pressure),
             "must be empty or give one pressure per segment (" + std::to_string(K) + ")");
-    for (std::size_t j = 0; j < ph.pressure.size(); ++j)
+    for (std::size_t j = 0; j < ph.pressure.size(); ++j) {
       non_negative(d, p + ".pressure[" + std::to_string(j) + "]", ph.pressure[j]);
+      const double pmax = c.spec.plant.chain.pneumatic.max_pressure;
+      if (ph.pressure[j] > pmax)  // the supply cannot give more: an input error, not a silent clamp
+        d.add(p + ".pressure[" + std::to_string(j) + "]", format_number(ph.pressure[j]),
+              "must be <= plant.chain.pneumatic.max_pressure = " + format_number(pmax) + " (the supply pressure, Pa)");
+    }
     check_torque(d, p + ".torque", ph.torque);
     check_controller(d, c, p + ".controller", ph.controller);
   }
@@ -441,7 +446,7 @@ void check_limits(Diagnostics& d, const Context& c) {
   if (snap && *snap <= max_period) {
     double count = static_cast<double>(o.snapshots.size());
     if (o.snapshot_every > 0) count += std::floor(total / std::max(1.0, *snap)) + 1;
-    const double per = static_cast<double>(std::max(c.spec.plant.nodes, c.spec.plant.chain.links)) + 1.0;
+    const double per = static_cast<double>(std::max(c.spec.plant.nodes, c.spec.plant.vertebrae)) + 1.0;
     if (count * per > static_cast<double>(L.max_snapshot_rows))
       d.add(o.snapshot_every > 0 ? "output.snapshot_every" : "output.snapshots",
             o.snapshot_every > 0 ? format_number(o.snapshot_every) : std::to_string(o.snapshots.size()) + " snapshots",
@@ -457,6 +462,38 @@ void check_limits(Diagnostics& d, const Context& c) {
             "with " + std::to_string(phases.size()) + " phases and plant.nodes = " + std::to_string(c.spec.plant.nodes) +
                 " compiles " + count_text(weights) + " sensor weights, above limits.max_sensor_weights = " +
                 std::to_string(L.max_sensor_weights));
+  }
+}
+
+// plant.base_pose (both plants) and the loads list (docs/loads.md).
+void check_base_pose_and_loads(Diagnostics& d, const Context& c) {
+  const PlantSpec& p = c.spec.plant;
+  const auto& pose = p.base_pose;
+  if (p.kind != PlantKind::kChain) {  // the chain's rules report the sizes (validate_chain_pose)
+    if (pose.position.size() != 3) d.add("plant.base_pose.position", list_text(pose.position), "must have 3 components (x, y, z)");
+    if (pose.rotation.size() != 3) d.add("plant.base_pose.rotation", list_text(pose.rotation), "must have 3 components (x, y, z)");
+  }
+  if (pose.rotation.size() == 3 && std::hypot(pose.rotation[0], pose.rotation[1], pose.rotation[2]) > 0.0) {
+    if (p.kind != PlantKind::kChain && p.dimension == 2 && (pose.rotation[0] != 0.0 || pose.rotation[2] != 0.0))
+      d.add("plant.base_pose.rotation", list_text(pose.rotation), "2-D arms move in the XZ plane: only a rotation about Y, [0, a, 0]");
+    if (p.kind == PlantKind::kDistributed && p.gravity == GravityModel::kPaper)
+      d.add("plant.base_pose.rotation", list_text(pose.rotation),
+            "a rotated base needs plant.gravity = physical or off (the paper's h is not a weight with a direction)");
+  }
+  for (std::size_t i = 0; i < c.spec.loads.size(); ++i) {
+    const LoadSpec& ld = c.spec.loads[i];
+    const std::string f = "loads[" + std::to_string(i) + "]";
+    if (ld.force.size() != 3) d.add(f + ".force", list_text(ld.force), "must have 3 components (x, y, z), world frame");
+    if (!c.l_ok) continue;
+    const std::string in = "must be in " + fmt_interval(0, c.l) + " (plant.length), or < 0 for the tip";
+    if (ld.kind == LoadSpec::Kind::kPoint) {
+      if (ld.s > c.l) d.add(f + ".s", format_number(ld.s), in);
+      continue;
+    }
+    const double end = ld.s_end < 0.0 ? c.l : ld.s_end;
+    if (!(ld.s_begin >= 0.0 && ld.s_begin < c.l)) d.add(f + ".s_begin", format_number(ld.s_begin), "must be in [0, plant.length)");
+    if (ld.s_end > c.l) d.add(f + ".s_end", format_number(ld.s_end), in);
+    else if (!(end > ld.s_begin)) d.add(f + ".s_end", format_number(ld.s_end), "must be > " + f + ".s_begin = " + format_number(ld.s_begin));
   }
 }
 
@@ -479,6 +516,7 @@ Diagnostics validate(const ScenarioSpec& spec, const ValidateOptions& options) {
   check_phases(d, c);
   check_output(d, c);
   check_limits(d, c);
+  check_base_pose_and_loads(d, c);
   return checks::drop_inherited(d);
 }
 

@@ -149,8 +149,8 @@ TEST(InputHardening, RunsAreBoundedBeforeTheyStart) {
             "output.snapshot_every = 0.001: records 9700097 rows of shapes.csv, above limits.max_snapshot_rows = 2000000\n");
   EXPECT_TRUE(has(problems("", {"plant.nodes=200000"}),
                   "plant.nodes = 200000: must be in [8, 100000] (the upper bound is limits.max_nodes)"));
-  EXPECT_TRUE(has(problems("plant: {kind: chain}\n", {"plant.chain.links=10000000", "plant.vertebrae=10000000"}),
-                  "plant.chain.links = 10000000: must be <= limits.max_links = 10000"));
+  EXPECT_TRUE(has(problems("plant: {kind: chain}\n", {"plant.vertebrae=10000000"}),
+                  "plant.vertebrae = 10000000: must be <= limits.max_links = 10000 (the chain's rigid links)"));
   EXPECT_TRUE(has(problems("", {"limits.max_steps=0"}), "limits.max_steps = 0: must be in [1, 2^53 = 9007199254740992]"));
 }
 
