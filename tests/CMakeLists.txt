@@ -42,3 +42,13 @@ if(NOT TENTACLE_SANITIZE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(package_find_package_consumer PROPERTIES TIMEOUT 300)
 endif()
+
+# The conformance suite (issue 7 §4): one parameterised suite over plant x dimension x controller x timing x
+# lock pattern x scheme (tests/conformance/conformance_*.cpp; not *_test.cpp, so the loop above skips it). Its own
+# executable: it replaces the global operator new to count allocations (tests/support/alloc_counter.hpp).
+file(GLOB TENTACLE_CONFORMANCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/conformance/conformance_*.cpp)
+add_executable(tentacle_conformance_tests ${TENTACLE_CONFORMANCE_SOURCES})
+target_link_libraries(tentacle_conformance_tests PRIVATE tentacle_io GTest::gtest_main)
+target_include_directories(tentacle_conformance_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(tentacle_conformance_tests PRIVATE TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tentacle_conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

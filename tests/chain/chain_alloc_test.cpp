@@ -1,38 +1,10 @@
-// chain_step allocates nothing and is deterministic. Counts every global operator new of this test
-// executable while chain_step runs.
+// chain_step allocates nothing and is deterministic. Counts every global operator new of this thread while
+// chain_step runs (the shared counting harness, tests/support/alloc_counter.hpp).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#define TENTACLE_ALLOC_COUNTER_IMPLEMENTATION  // this executable's one definition of the counting operator new
+#include "support/alloc_counter.hpp"
 #include "tentacle/plant/chain/chain_step.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  ++g_allocations;
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 using namespace tentacle;
 
@@ -45,13 +17,13 @@ Eigen::VectorXd busy_run(int dim, long* allocations) {
   const ChainModel m = compile_chain(ChainSpec{}, g);
   ChainData d = make_chain_data(m);
   ChainInput u = make_chain_input(m);
-  const long before = g_allocations.load();
+  tentacle::testing::AllocWindow window;
   for (int i = 0; i < 1500; ++i) {
     u.torque = {i < 700 ? 1.5 : -0.5, dim == 3 ? 0.3 : 0.0};
     u.pressure = {i > 400 && i < 1000 ? m.spec.pneumatic.max_pressure : 0.0, 0.0};
     EXPECT_EQ(chain_step(m, d, 2e-3, u), ChainStatus::kOk);  // two substeps each
   }
-  *allocations = g_allocations.load() - before;
+  *allocations = window.count();
   return d.q;
 }
 

@@ -1,0 +1,456 @@
+// The conformance suite (issue 7 §4): every case of conformance_harness.hpp through the same checks.
+//
+//   EndsAsDocumented          the run finishes, or validation rejects the case with the documented message
+//   EnergyOrDecay             open loop: discrete energy conserved to the scheme's order (b = 0, h off, tau = 0),
+//                             non-increasing with damping; closed loop: the controlled error decays
+//   RecordedTorqueIsApplied   data.plant.tau == applied_torque == the law on the exact readings (or the held
+//                             command); SBDF2: re-stepping under the recorded torque reproduces the step
+//   ImexMatchesConvergedRk4   the case's scheme converges at its order to a converged RK4 run at a fixed time
+//   DataMoves                 a Data moved mid-run into a std::vector steps bit for bit like an unmoved twin
+//   NoAllocationInStep        zero operator new calls in step() after make_data (the first phase begun)
+//   PhaseBoundaryAllocations  the same across a phase change (simulation.hpp does not document an exception)
+//   Deterministic             two runs give bit-identical state, torque and readings
+//
+// Cases that validation must reject skip every check but EndsAsDocumented (there is no run to check).
+#include <gtest/gtest.h>
+
+#include <type_traits>
+#include <vector>
+
+#include "conformance/conformance_harness.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace tentacle::conformance {
+double probe_energy(const Case& c, double dt, bool damped, double* e0);
+namespace {
+
+class Conformance : public ::testing::TestWithParam<Case> {
+ protected:
+  /// The case's spec, or a skip when the documented outcome is a rejection (checked by EndsAsDocumented).
+  bool runnable() {
+    if (expectation(GetParam()).rejected) return false;
+    return true;
+  }
+};
+
+#define SKIP_IF_REJECTED()                                                                          \
+  if (!runnable()) GTEST_SKIP() << "validation rejects this case (EndsAsDocumented checks the message): " \
+                                << expectation(GetParam()).why
+
+// ---------------------------------------------------------------------------------------------------------------
+TEST_P(Conformance, EndsAsDocumented) {
+  const Case c = GetParam();
+  const Expectation e = expectation(c);
+  const ScenarioSpec s = case_spec(c);
+  const Diagnostics diags = validate(s);
+  if (e.rejected) {
+    ASSERT_FALSE(diags.ok()) << "expected a rejection (" << e.why << "), but the case validates";
+    const std::string text = diags.to_string();
+    for (const std::string& part : e.message_parts) EXPECT_NE(text.find(part), std::string::npos) << text;
+    // compile() validates again and throws the same list
+    try {
+      (void)compile(s);
+      ADD_FAILURE() << "compile accepted a spec that validate rejects";
+    } catch (const InputError& err) {
+      EXPECT_EQ(err.diagnostics().to_string(), text);
+    }
+    return;
+  }
+  ASSERT_TRUE(diags.ok()) << diags.to_string();
+  CaseRun r(s);
+  ASSERT_EQ(r.data.status, RunStatus::kRunning) << r.data.message;
+  EXPECT_EQ(run_to_end(r.model, r.data), RunStatus::kFinished) << r.data.message;
+  EXPECT_EQ(r.data.step, r.model.total_steps);
+  EXPECT_DOUBLE_EQ(r.data.t, r.model.t_end);
+  EXPECT_TRUE(r.data.message.empty()) << r.data.message;
+  // a second step after the end keeps the status
+  EXPECT_EQ(step(r.model, r.data), RunStatus::kFinished);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Open loop: the discrete energy of distributed_plant.hpp (exact Euler-Lagrange system of the semi-discrete
+// model when b = 0, h = 0, tau = 0) is conserved by the exact flow; the schemes' numerical dissipation makes
+// its drift over a fixed time fall as dt^3 for both IMEX schemes (L-stable, second order: dissipation
+// O(dt^3) per unit time on the resolved modes) and as dt^5 for RK4 (tests/plant/energy_test.cpp). The chain's
+// implicit midpoint conserves its energy up to the O(h^2) error of the nonlinear inertia. With damping
+// (b, joint damping) the energy may only fall.
+double energy_now(const Model& m, Data& d) {
+  return m.is_chain ? chain_energy(m.chain, d.chain).total() : energy(m.plant, d.plant, d.plant.tau);
+}
+
+// a bent chain at rest (the chain always starts straight): constant curvature 1 rad/m (theta), 0.5 rad/m (q)
+void bend_chain(const Model& m, Data& d) {
+  std::vector<double> th(m.chain.n_links), q(m.chain.n_links);
+  for (int i = 0; i < m.chain.n_links; ++i) {
+    const double sc = 0.5 * (m.chain.s_start[i] + m.chain.s_end[i]);
+    th[i] = M_PI / 2 + 1.0 * sc;
+    q[i] = M_PI / 2 + (m.plant.n_channels > 1 ? 0.5 * sc : 0.0);
+  }
+  const Eigen::VectorXd qj = chain_configuration_from_angles(m.chain, th, m.plant.n_channels > 1 ? q : std::vector<double>{});
+  chain_set_state(m.chain, d.chain, qj, Eigen::VectorXd::Zero(qj.size()));
+}
+
+ScenarioSpec conservative_spec(const Case& c, double dt, bool damped) {
+  ScenarioSpec s = case_spec(c, dt);
+  s.plant.gravity = GravityModel::kOff;
+  s.phases[0].torque = TorqueScheduleSpec{};  // constant 0
+  s.phases[0].duration = 0.05;
+  if (c.chain()) {
+    s.plant.chain.actuator = ChainActuator::kTipCouple;  // no motor (its rotor energy is not the chain's)
+    if (!damped) {
+      s.plant.chain.joint_damping = 0.0;
+      s.plant.chain.drag = 0.0;
+    }
+  } else if (!damped) {
+    s.plant.theta.b = s.plant.q.b = 0.0;
+  }
+  return s;
+}
+
+// |E(T) - E(0)| and whether E never rose by more than roundoff along the way
+struct EnergyRun {
+  double drift = 0.0, e0 = 0.0, max_rise = 0.0;
+  RunStatus status = RunStatus::kRunning;
+};
+EnergyRun energy_run(const Case& c, double dt, bool damped) {
+  CaseRun r(conservative_spec(c, dt, damped));
+  if (r.model.is_chain) bend_chain(r.model, r.data);
+  EnergyRun out;
+  out.e0 = energy_now(r.model, r.data);
+  double prev = out.e0;
+  out.status = run_to_end(r.model, r.data, [&](Data& d) {
+    const double e = energy_now(r.model, d);
+    out.max_rise = std::max(out.max_rise, e - prev);
+    prev = e;
+  });
+  out.drift = std::abs(prev - out.e0);
+  return out;
+}
+
+double probe_energy_impl(const Case& c, double dt, bool damped, double* e0) {
+  const EnergyRun r = energy_run(c, dt, damped);
+  *e0 = r.e0;
+  return r.drift;
+}
+
+TEST_P(Conformance, EnergyOrDecay) {
+  SKIP_IF_REJECTED();
+  const Case c = GetParam();
+  if (c.open_loop()) {
+    // step sizes in the asymptotic range of each scheme and above RK4's roundoff floor (its drift is ~1e-13 J at
+    // dt = 2.5e-3 s on the free arm); the distal layout starts from a shape whose slope at the free end s_k is not
+    // zero, which excites the short arm's high modes: half the step
+    const double dt = c.chain() ? 1e-3 : (c.rk4() ? (c.lock == Lock::kDistal ? 1.25e-3 : 2.5e-3) : 5e-4);
+    // damped (b = 0.06, the chain's joint damping and, when locked, its friction brakes): never increases
+    // (roundoff: 1e-12 of |E0| per step; E can be negative: the C term is a negative stiffness, sigma_C = +1)
+    const EnergyRun damped = energy_run(c, dt, true);
+    ASSERT_EQ(damped.status, RunStatus::kFinished);
+    ASSERT_NE(damped.e0, 0.0);
+    EXPECT_LE(damped.max_rise, 1e-12 * std::abs(damped.e0)) << "the energy rose in a step with damping on";
+    if (c.chain()) {
+      // The chain's implicit midpoint has no numerical dissipation, but its fixed-point solve stops at a
+      // tolerance, so the drift is not in an asymptotic regime (measured: 4.5e-5, 4.4e-6, 5.0e-6, 1.5e-6 J at
+      // dt = 1, 0.5, 0.25, 0.125 ms, E0 = 0.73 J): asserted conserved within 0.1 % of E0 when no brake is on.
+      // With a locked segment the brakes' stiction dissipates the release of the bent state (about 18 %).
+      if (c.lock != Lock::kNone) return;
+      const EnergyRun a = energy_run(c, dt, false);
+      ASSERT_EQ(a.status, RunStatus::kFinished);
+      EXPECT_LT(a.drift, 1e-3 * std::abs(a.e0)) << "energy drift " << a.drift << " J (E0 = " << a.e0 << " J)";
+      return;
+    }
+    // undamped: the drift falls at the scheme's order; asserted as the observed order from dt and dt / 2
+    const EnergyRun a = energy_run(c, dt, false), b = energy_run(c, dt / 2, false);
+    ASSERT_EQ(a.status, RunStatus::kFinished);
+    ASSERT_EQ(b.status, RunStatus::kFinished);
+    const double expected = c.rk4() ? 5.0 : 3.0;
+    const double order = std::log2(a.drift / b.drift);
+    EXPECT_NEAR(order, expected, 0.3) << "energy drift " << a.drift << " J at dt = " << dt << ", " << b.drift
+                                      << " J at dt / 2 (E0 = " << a.e0 << " J)";
+    EXPECT_LT(a.drift, 1e-2 * std::abs(a.e0)) << "not conserved: relative drift " << a.drift / a.e0;
+    return;
+  }
+  // closed loop: the controlled error decays between the phase start and its end (both certified laws
+  // converge exponentially; the sampled Theorem 1 at 10 kHz converges like the continuous one, numerics.md)
+  CaseRun r(case_spec(c));
+  ASSERT_EQ(r.data.status, RunStatus::kRunning) << r.data.message;
+  const Channels e0 = controlled_error(r.model, r.data);
+  ASSERT_EQ(run_to_end(r.model, r.data), RunStatus::kFinished) << r.data.message;
+  const Channels e1 = controlled_error(r.model, r.data);
+  for (int ch = 0; ch < r.model.plant.n_channels; ++ch) {
+    if (e0[ch] == 0.0) continue;  // nothing to control on this channel (e.g. the film law's q channel)
+    EXPECT_LT(std::abs(e1[ch]), std::abs(e0[ch])) << "channel " << ch << ": error " << e0[ch] << " at the start, "
+                                                  << e1[ch] << " at the end (" << r.model.t_end << " s)";
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The torque that is recorded (data.plant.tau, what the writers put in the timeseries) is the torque the plant
+// applied and the law's value on the same state. Tolerance: roundoff of the law's sums, 1e-12 (1 + |tau|).
+struct TorqueCheck {
+  int steps = 0;
+  double worst_law = 0.0;    // |recorded - law(exact readings)| or |recorded - held command|
+  double worst_rows = 0.0;   // |recorded - (offset + a . w + b . v)| over the full state (continuous)
+  double worst_apply = 0.0;  // |applied_torque - recorded| (distributed)
+  double worst_restep = 0.0; // SBDF2: max |state - state re-stepped under the recorded torque|
+  double at_law = 0.0, at_restep = 0.0;
+};
+
+double law_on(const Model& m, const Data& d, const Readings& r, int ch) {
+  const PhaseDesign& des = d.designs.back();
+  if (des.kind == ControllerKind::kTheorem2 && des.t2.gains.source > 0) {  // the film law (theorem2_controller.hpp)
+    if (ch > 0) return 0.0;
+    const Theorem2Gains& g = des.t2.gains;
+    const auto k = static_cast<std::size_t>(g.source - 1);
+    return g.tau_d[0] + g.K1[0] * (g.kappa_d[0] - r.film_kappa[k]) - g.K2[0] * r.film_kappa_rate[k];
+  }
+  LinearLaw law;
+  EXPECT_TRUE(d.controller->linear_law(law));
+  (void)m;
+  return law_torque(law, r, ch, 0);
+}
+
+TEST_P(Conformance, RecordedTorqueIsApplied) {
+  SKIP_IF_REJECTED();
+  const Case c = GetParam();
+  CaseRun r(case_spec(c));
+  const Model& m = r.model;
+  Data& d = r.data;
+  ASSERT_EQ(d.status, RunStatus::kRunning) << d.message;
+  const int nc = m.plant.n_channels;
+  const PhaseModel& ph = m.phases[0];
+  TorqueCheck tc;
+  auto note = [](double& worst, double err, double& at, double t) {
+    if (err > worst) {
+      worst = err;
+      at = t;
+    }
+  };
+  Channels expected_cmd{0.0, 0.0};
+  bool have_cmd = false;
+  // the t = 0 record: make_data's torque is the first step's
+  auto check_state = [&](bool after_step) {
+    for (int ch = 0; ch < nc; ++ch) {
+      const double rec = d.plant.tau[ch];
+      const double scale = 1e-12 * (1.0 + std::abs(rec));
+      if (!m.is_chain) note(tc.worst_apply, std::abs(applied_torque(m, d)[ch] - rec) / scale, tc.at_law, d.t);
+      if (c.open_loop()) {
+        note(tc.worst_law, std::abs(rec - ph.schedule.eval(ch, d.t - ph.t_start)) / scale, tc.at_law, d.t);
+      } else if (c.continuous()) {
+        note(tc.worst_law, std::abs(rec - law_on(m, d, d.exact, ch)) / scale, tc.at_law, d.t);
+        const double rows = d.law.offset[ch] + d.fb_a[ch].dot(d.plant.w[ch]) + d.fb_b[ch].dot(d.plant.v[ch]);
+        note(tc.worst_rows, std::abs(rec - rows) / scale, tc.at_law, d.t);
+      } else if (have_cmd) {
+        note(tc.worst_law, std::abs(rec - expected_cmd[ch]) / scale, tc.at_law, d.t);
+        if (after_step) note(tc.worst_law, std::abs(d.tau_cmd[ch] - expected_cmd[ch]) / scale, tc.at_law, d.t);
+      }
+    }
+  };
+  if (c.open_loop() || c.continuous()) check_state(false);
+  if (!c.open_loop() && !c.continuous()) {  // the t = 0 record of a sampled law: its first command
+    for (int ch = 0; ch < nc; ++ch) expected_cmd[ch] = law_on(m, d, d.readings, ch);
+    have_cmd = true;
+    check_state(false);
+  }
+  while (d.status == RunStatus::kRunning && d.step < m.total_steps) {
+    // a sampled law issues a command at each control instant from the delivered readings, held in between
+    if (!c.open_loop() && !c.continuous() && (d.step - ph.first_step) % ph.control_period_steps == 0)
+      for (int ch = 0; ch < nc; ++ch) expected_cmd[ch] = law_on(m, d, d.readings, ch);
+    // SBDF2 with its history: ONE implicit stage at the end state, so the torque it applied is the torque of
+    // the end state; re-stepping a copy under that torque held constant must give the same state
+    const bool probe = !m.is_chain && c.scheme == IntegratorScheme::kSbdf2 && c.continuous() && d.plant.history;
+    DistributedData before;
+    if (probe) before = d.plant;
+    if (step(m, d) != RunStatus::kRunning && d.status != RunStatus::kFinished) break;
+    ++tc.steps;
+    check_state(true);
+    if (probe) {
+      BoundaryTorque u;
+      u.offset = d.plant.tau;
+      before.offset_prev = u.offset;  // a held offset equal to the last one: no SBDF2 restart
+      ASSERT_EQ(step_distributed(m.plant, before, u), PlantStatus::kOk);
+      double err = 0.0, scale = 1.0;
+      for (int ch = 0; ch < nc; ++ch) {
+        err = std::max({err, max_diff(before.w[ch], d.plant.w[ch]), max_diff(before.v[ch], d.plant.v[ch])});
+        scale = std::max(scale, d.plant.v[ch].cwiseAbs().maxCoeff());
+      }
+      note(tc.worst_restep, err / (1e-9 * scale), tc.at_restep, d.t);
+    }
+  }
+  ASSERT_EQ(d.status, RunStatus::kFinished) << d.message;
+  EXPECT_LE(tc.worst_law, 1.0) << "recorded torque != the law on the exact readings / the held command: worst "
+                               << tc.worst_law * 1e-12 << " (1 + |tau|) at t = " << tc.at_law;
+  EXPECT_LE(tc.worst_rows, 1.0) << "recorded torque != offset + a.w + b.v over the full state: worst "
+                                << tc.worst_rows * 1e-12 << " (1 + |tau|)";
+  EXPECT_LE(tc.worst_apply, 1.0) << "applied_torque != data.plant.tau";
+  // tolerance 1e-9 max(1, |v|): the stage solve's roundoff (an O(1e-16) torque difference through the stage)
+  EXPECT_LE(tc.worst_restep, 1.0) << "the SBDF2 step did not apply the recorded torque: re-stepping under it "
+                                     "differs by "
+                                  << tc.worst_restep * 1e-9 << " max(1, |v|) at t = " << tc.at_restep;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The case's scheme against a converged RK4 run at a fixed time T: the error e(dt) = max |w(T) - w_ref(T)| over
+// every sample must fall at the scheme's order p (2 for SBDF2 and ARS222, 4 for RK4): the observed order
+// log2(e(dt) / e(dt/2)) is asserted within [p - 0.3, p + 0.6], and e(dt / 2) must be well above the reference's
+// own error (RK4 at dt_ref: (dt_ref / dt)^4 smaller) for that to mean anything. A scheme that integrates another
+// ODE (a dropped feedback term) stops converging: its error plateaus and the observed order falls to ~0.
+struct ConvergenceSetup {
+  double T = 0.02, dt = 0.0, dt_ref = 0.0;
+};
+ConvergenceSetup convergence_setup(const Case& c) {
+  ConvergenceSetup cs;
+  if (c.stiff()) {  // RK4 needs dt < 3e-7 here (eigenvalues near -1e7 1/s)
+    cs.T = c.rk4() ? 0.001 : 0.01;
+    cs.dt = c.rk4() ? 2e-7 : 5e-4;
+    cs.dt_ref = c.rk4() ? 2.5e-8 : 1e-7;
+  } else if (!c.open_loop() && c.timing == ControlTiming::kSampled) {
+    cs.dt = c.rk4() ? 1e-4 : 1e-4;  // the control period is 1e-4: dt divides it
+    cs.dt_ref = c.rk4() ? 1.25e-5 : 1e-5;
+  } else {
+    cs.dt = c.rk4() ? 1e-3 : 5e-4;
+    cs.dt_ref = c.rk4() ? 1.25e-4 : 1e-5;
+  }
+  return cs;
+}
+
+Eigen::VectorXd state_at(const Case& c, IntegratorScheme scheme, double dt, double T, RunStatus* st) {
+  ScenarioSpec s = case_spec(c, dt);
+  s.integrator.scheme = scheme;
+  s.phases[0].duration = T;
+  if (c.open_loop()) s.phases[0].torque.end = T;  // the same ramp rate for every step size
+  CaseRun r(s);
+  *st = run_to_end(r.model, r.data);
+  return angles(r.model, r.data);
+}
+
+TEST_P(Conformance, ImexMatchesConvergedRk4) {
+  SKIP_IF_REJECTED();
+  const Case c = GetParam();
+  if (c.chain()) GTEST_SKIP() << "the chain has one integrator (its implicit midpoint); no RK4 to compare with";
+  const ConvergenceSetup cs = convergence_setup(c);
+  RunStatus s1, s2, sr;
+  const Eigen::VectorXd ref = state_at(c, IntegratorScheme::kRk4, cs.dt_ref, cs.T, &sr);
+  const Eigen::VectorXd a = state_at(c, c.scheme, cs.dt, cs.T, &s1);
+  const Eigen::VectorXd b = state_at(c, c.scheme, cs.dt / 2, cs.T, &s2);
+  ASSERT_EQ(sr, RunStatus::kFinished);
+  ASSERT_EQ(s1, RunStatus::kFinished);
+  ASSERT_EQ(s2, RunStatus::kFinished);
+  const double e1 = max_diff(a, ref), e2 = max_diff(b, ref);
+  const double p = c.rk4() ? 4.0 : 2.0;
+  const double order = std::log2(e1 / e2);
+  EXPECT_GE(order, p - 0.3) << "error " << e1 << " rad at dt = " << cs.dt << ", " << e2 << " rad at dt / 2 (T = "
+                            << cs.T << " s, reference RK4 dt = " << cs.dt_ref << ")";
+  EXPECT_LE(order, p + 0.6) << "error " << e1 << " rad at dt = " << cs.dt << ", " << e2 << " rad at dt / 2";
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// A Data moved mid-run (into a std::vector) keeps stepping exactly like an unmoved twin.
+TEST_P(Conformance, DataMoves) {
+  SKIP_IF_REJECTED();
+  EXPECT_TRUE(std::is_nothrow_move_constructible_v<Data>);
+  EXPECT_TRUE(std::is_nothrow_move_assignable_v<Data>);
+  const Case c = GetParam();
+  const ScenarioSpec s = case_spec(c);
+  const Model m = compile(s);
+  Data twin = make_data(m);
+  Data moving = make_data(m);
+  const std::int64_t half = m.total_steps / 2;
+  while (twin.step < half && step(m, twin) == RunStatus::kRunning) {
+  }
+  while (moving.step < half && step(m, moving) == RunStatus::kRunning) {
+  }
+  ASSERT_EQ(compare_bits(m, twin, moving), "");
+  // A Data that points into itself cannot be moved: the copy would keep pointing at the moved-from object.
+  // Until Data owns its composed feedback rows (issue 7 §3), stepping the moved Data reads the moved-from
+  // vectors (a crash on the distributed plant with a continuous law), so the comparison is not run then.
+  const char* lo = reinterpret_cast<const char*>(&moving);
+  const char* hi = lo + sizeof(Data);
+  for (int ch = 0; ch < 2; ++ch)
+    for (const Eigen::VectorXd* p : {moving.plant.fb_a[ch], moving.plant.fb_b[ch]}) {
+      const char* q = reinterpret_cast<const char*>(p);
+      if (p != nullptr && q >= lo && q < hi)
+        FAIL() << "Data holds a pointer into itself (DistributedData::fb_a/fb_b -> Data::fb_a/fb_b): a moved Data "
+                  "would step on the moved-from rows (segfault); the stepping comparison is skipped";
+    }
+  std::vector<Data> store;
+  store.push_back(std::move(moving));
+  store.reserve(4);  // and once more: a reallocation moves it again
+  Data& moved = store.front();
+  const RunStatus a = run_to_end(m, twin), b = run_to_end(m, moved);
+  EXPECT_EQ(a, RunStatus::kFinished);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(compare_bits(m, twin, moved), "");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// No heap allocation in step() once make_data has begun the first phase (simulation.hpp: "make_data allocates
+// everything once"; the project's rule: no allocation in the step loop). The counter counts only inside step().
+TEST(ConformanceHarness, AllocCounterCounts) {  // the zero below can fail: the window does see an allocation
+  testing::AllocWindow w;
+  auto* p = new std::vector<double>(10);
+  const long n = w.count();
+  w.pause();
+  delete p;
+  EXPECT_EQ(n, 2);  // the vector object and its buffer
+}
+
+TEST_P(Conformance, NoAllocationInStep) {
+  SKIP_IF_REJECTED();
+  const Case c = GetParam();
+  const Model m = compile(case_spec(c));
+  Data d = make_data(m);
+  long worst = 0;
+  std::int64_t at = -1;
+  while (d.status == RunStatus::kRunning) {
+    testing::AllocWindow w;
+    step(m, d);
+    if (w.count() > worst) {
+      worst = w.count();
+      at = d.step;
+    }
+  }
+  EXPECT_EQ(d.status, RunStatus::kFinished) << d.message;
+  EXPECT_EQ(worst, 0) << worst << " allocations in step " << at;
+}
+
+// Across a phase change (the same phase twice; the boundary switches layout, designs the controller and
+// declares its law). simulation.hpp documents no allocation there, so none is allowed.
+TEST_P(Conformance, PhaseBoundaryAllocations) {
+  SKIP_IF_REJECTED();
+  const Case c = GetParam();
+  ScenarioSpec s = case_spec(c);
+  s.phases[0].duration = 10 * s.integrator.dt;
+  s.phases.push_back(s.phases[0]);
+  s.phases[1].name = "again";
+  const Model m = compile(s);
+  Data d = make_data(m);
+  long at_boundary = 0, elsewhere = 0;
+  while (d.status == RunStatus::kRunning) {
+    const bool boundary = d.step == m.phases[1].first_step;
+    testing::AllocWindow w;
+    step(m, d);
+    (boundary ? at_boundary : elsewhere) += w.count();
+  }
+  EXPECT_EQ(d.status, RunStatus::kFinished) << d.message;
+  EXPECT_EQ(elsewhere, 0);
+  EXPECT_EQ(at_boundary, 0) << "the phase change allocated " << at_boundary << " times";
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+TEST_P(Conformance, Deterministic) {
+  SKIP_IF_REJECTED();
+  const Case c = GetParam();
+  const ScenarioSpec s = case_spec(c);
+  CaseRun a(s), b(s);
+  run_to_end(a.model, a.data);
+  run_to_end(b.model, b.data);
+  EXPECT_EQ(a.data.status, RunStatus::kFinished) << a.data.message;
+  EXPECT_EQ(compare_bits(a.model, a.data, b.data), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, Conformance, ::testing::ValuesIn(all_cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) { return case_name(info.param); });
+
+}  // namespace
+double probe_energy(const Case& c, double dt, bool damped, double* e0) { return probe_energy_impl(c, dt, damped, e0); }
+}  // namespace tentacle::conformance
