@@ -231,10 +231,19 @@ TEST_P(Conformance, RecordedTorqueIsApplied) {
   auto check_state = [&](bool after_step) {
     for (int ch = 0; ch < nc; ++ch) {
       const double rec = d.plant.tau[ch];
-      const double scale = 1e-12 * (1.0 + std::abs(rec));
+      // roundoff of the law's sum: 1e-12 of the sum of the magnitudes of its terms (the tip difference of
+      // Problem B multiplies angles of ~10 rad by K1 / L_s = 600 N m/rad for a torque of ~1 N m)
+      double terms = std::abs(rec);
+      if (c.continuous())
+        terms += std::abs(d.law.offset[ch]) + d.fb_a[ch].cwiseAbs().dot(d.plant.w[ch].cwiseAbs()) +
+                 d.fb_b[ch].cwiseAbs().dot(d.plant.v[ch].cwiseAbs());
+      const double scale = 1e-12 * (1.0 + terms);
       if (!m.is_chain) note(tc.worst_apply, std::abs(applied_torque(m, d)[ch] - rec) / scale, tc.at_law, d.t);
       if (c.open_loop()) {
-        note(tc.worst_law, std::abs(rec - ph.schedule.eval(ch, d.t - ph.t_start)) / scale, tc.at_law, d.t);
+        // distributed: the torque at the end of the step; chain: the schedule's value at the step's start,
+        // held over the step (simulation.cpp), i.e. at t - dt after a step
+        const double t_cmd = m.is_chain && after_step ? d.t - m.spec.integrator.dt : d.t;
+        note(tc.worst_law, std::abs(rec - ph.schedule.eval(ch, t_cmd - ph.t_start)) / scale, tc.at_law, d.t);
       } else if (c.continuous()) {
         note(tc.worst_law, std::abs(rec - law_on(m, d, d.exact, ch)) / scale, tc.at_law, d.t);
         const double rows = d.law.offset[ch] + d.fb_a[ch].dot(d.plant.w[ch]) + d.fb_b[ch].dot(d.plant.v[ch]);
@@ -278,9 +287,9 @@ TEST_P(Conformance, RecordedTorqueIsApplied) {
   }
   ASSERT_EQ(d.status, RunStatus::kFinished) << d.message;
   EXPECT_LE(tc.worst_law, 1.0) << "recorded torque != the law on the exact readings / the held command: worst "
-                               << tc.worst_law * 1e-12 << " (1 + |tau|) at t = " << tc.at_law;
+                               << tc.worst_law << " x the roundoff bound, at t = " << tc.at_law;
   EXPECT_LE(tc.worst_rows, 1.0) << "recorded torque != offset + a.w + b.v over the full state: worst "
-                                << tc.worst_rows * 1e-12 << " (1 + |tau|)";
+                                << tc.worst_rows << " x the roundoff bound";
   EXPECT_LE(tc.worst_apply, 1.0) << "applied_torque != data.plant.tau";
   // tolerance 1e-9 max(1, |v|): the stage solve's roundoff (an O(1e-16) torque difference through the stage)
   EXPECT_LE(tc.worst_restep, 1.0) << "the SBDF2 step did not apply the recorded torque: re-stepping under it "
