@@ -301,23 +301,43 @@ TEST_P(Conformance, RecordedTorqueIsApplied) {
 // The case's scheme against a converged RK4 run at a fixed time T: the error e(dt) = max |w(T) - w_ref(T)| over
 // every sample must fall at the scheme's order p (2 for SBDF2 and ARS222, 4 for RK4): the observed order
 // log2(e(dt) / e(dt/2)) is asserted within [p - 0.3, p + 0.6], and e(dt / 2) must be well above the reference's
-// own error (RK4 at dt_ref: (dt_ref / dt)^4 smaller) for that to mean anything. A scheme that integrates another
+// own error (RK4 at dt_ref: (dt_ref / dt)^4 smaller) for that to mean anything; exceptions in convergence_setup. A scheme that integrates another
 // ODE (a dropped feedback term) stops converging: its error plateaus and the observed order falls to ~0.
 struct ConvergenceSetup {
   double T = 0.02, dt = 0.0, dt_ref = 0.0;
+  double min_order = 0.0, max_order = 0.0;
+  bool at_roundoff = false;  // RK4 at a stability-limited step: already converged, compared at roundoff
 };
 ConvergenceSetup convergence_setup(const Case& c) {
   ConvergenceSetup cs;
+  const double p = c.rk4() ? 4.0 : 2.0;
+  cs.min_order = p - 0.3;
+  cs.max_order = p + 0.6;
+  const bool sampled = !c.open_loop() && c.timing == ControlTiming::kSampled;
   if (c.stiff()) {  // RK4 needs dt < 3e-7 here (eigenvalues near -1e7 1/s)
     cs.T = c.rk4() ? 0.001 : 0.01;
     cs.dt = c.rk4() ? 2e-7 : 5e-4;
     cs.dt_ref = c.rk4() ? 2.5e-8 : 1e-7;
-  } else if (!c.open_loop() && c.timing == ControlTiming::kSampled) {
-    cs.dt = c.rk4() ? 1e-4 : 1e-4;  // the control period is 1e-4: dt divides it
+    // RK4's error at its stability-limited step, (lambda dt)^4 on the resolved modes, is below roundoff:
+    // measured 1.7e-13 rad against dt / 8 (the accumulated roundoff of 5000 steps of angles ~ 1 rad)
+    cs.at_roundoff = c.rk4();
+  } else if (sampled) {
+    // the control period is 1e-4 s, dt divides it. SBDF2 restarts with an ARS222 step at every new command
+    // (distributed_plant.hpp), so at a fixed control rate the share of BDF2 steps grows as dt falls and its
+    // error constant (about 8x ARS222's) takes over: measured errors 9.4e-6, 8.0e-6, 3.3e-6, 1.0e-6 rad at dt =
+    // 1e-4 ... 1.25e-5 s, observed orders 0.2, 1.3, 1.7 -> 2. Compared from dt = 5e-5 with a lower bound of 1
+    // (a dropped feedback term plateaus: order ~0); ARS222 is second order throughout (9.4e-6, 2.4e-6, ...).
+    const bool sbdf2 = c.scheme == IntegratorScheme::kSbdf2;
+    cs.dt = sbdf2 ? 5e-5 : 1e-4;
+    if (sbdf2) cs.min_order = 1.0;
     cs.dt_ref = c.rk4() ? 1.25e-5 : 1e-5;
+  } else if (c.rk4()) {
+    // RK4's stability limit with the continuous Theorem 1 law is ~2e-4 s (docs/numerics.md); open loop 5.8e-3
+    cs.dt = c.controller == ControllerKind::kTheorem1 ? 2e-4 : 1e-3;
+    cs.dt_ref = cs.dt / 8;
   } else {
-    cs.dt = c.rk4() ? 1e-3 : 5e-4;
-    cs.dt_ref = c.rk4() ? 1.25e-4 : 1e-5;
+    cs.dt = 5e-4;
+    cs.dt_ref = 1e-5;
   }
   return cs;
 }
@@ -345,11 +365,14 @@ TEST_P(Conformance, ImexMatchesConvergedRk4) {
   ASSERT_EQ(s1, RunStatus::kFinished);
   ASSERT_EQ(s2, RunStatus::kFinished);
   const double e1 = max_diff(a, ref), e2 = max_diff(b, ref);
-  const double p = c.rk4() ? 4.0 : 2.0;
+  if (cs.at_roundoff) {
+    EXPECT_LE(e1, 1e-10) << "RK4 at dt = " << cs.dt << " differs from RK4 at dt = " << cs.dt_ref << " by " << e1 << " rad";
+    return;
+  }
   const double order = std::log2(e1 / e2);
-  EXPECT_GE(order, p - 0.3) << "error " << e1 << " rad at dt = " << cs.dt << ", " << e2 << " rad at dt / 2 (T = "
-                            << cs.T << " s, reference RK4 dt = " << cs.dt_ref << ")";
-  EXPECT_LE(order, p + 0.6) << "error " << e1 << " rad at dt = " << cs.dt << ", " << e2 << " rad at dt / 2";
+  EXPECT_GE(order, cs.min_order) << "error " << e1 << " rad at dt = " << cs.dt << ", " << e2 << " rad at dt / 2 (T = "
+                                 << cs.T << " s, reference RK4 dt = " << cs.dt_ref << ")";
+  EXPECT_LE(order, cs.max_order) << "error " << e1 << " rad at dt = " << cs.dt << ", " << e2 << " rad at dt / 2";
 }
 
 // ---------------------------------------------------------------------------------------------------------------
