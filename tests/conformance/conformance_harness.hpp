@@ -24,6 +24,11 @@
 #include "tentacle/scenario/validate.hpp"
 #include "tentacle/sim/simulation.hpp"
 
+namespace tentacle {
+/// gtest prints a status by its name ("ok", "diverged", ...)
+inline void PrintTo(RunStatus s, std::ostream* os) { *os << to_string(s); }
+}  // namespace tentacle
+
 namespace tentacle::conformance {
 
 enum class Lock { kNone, kProximal, kDistal, kMiddle };
