@@ -10,6 +10,7 @@
 //   NoAllocationInStep        zero operator new calls in step() after make_data (the first phase begun)
 //   PhaseBoundaryAllocations  the same across a phase change (simulation.hpp does not document an exception)
 //   Deterministic             two runs give bit-identical state, torque and readings
+//   SensorsReadTheFreeInterval  the law's sensor functionals put no weight inside a locked segment
 //
 // Cases that validation must reject skip every check but EndsAsDocumented (there is no run to check).
 #include <gtest/gtest.h>
@@ -65,6 +66,35 @@ TEST_P(Conformance, EndsAsDocumented) {
   EXPECT_TRUE(r.data.message.empty()) << r.data.message;
   // a second step after the end keeps the status
   EXPECT_EQ(step(r.model, r.data), RunStatus::kFinished);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The sensing domain of a phase is its free interval [s_a, s_b] (spec §3.3, §4.1; issue 7 §1): a sensor functional
+// the law reads puts no weight on a node strictly inside a locked segment (those of a proximal prefix do not move;
+// those of a distal suffix move rigidly with s_b, and a weight there feeds the suffix back through the tip).
+// Distributed plant (the chain's locks are friction brakes: its locked vertebrae still move and are read).
+TEST_P(Conformance, SensorsReadTheFreeInterval) {
+  SKIP_IF_REJECTED();
+  const Case c = GetParam();
+  if (c.chain() || c.open_loop() || c.lock == Lock::kNone)
+    GTEST_SKIP() << "no locked segment under a distributed law in this case";
+  const Model m = compile(case_spec(c));
+  const PhaseModel& ph = m.phases[0];
+  const PlantLayout& lay = m.plant.layouts[ph.layout];
+  auto check = [&](const Eigen::VectorXd& row, const std::string& what) {
+    for (int i = 0; i < row.size(); ++i) {
+      const bool locked = (!lay.neumann_left && i < lay.first_free - 1) || i > lay.last_free;
+      if (locked && row(i) != 0.0)
+        ADD_FAILURE() << what << " has weight " << row(i) << " at node " << i << " (s = " << m.plant.s(i)
+                      << " m), inside a locked segment (free nodes " << lay.first_free << ".." << lay.last_free << ")";
+    }
+  };
+  if (c.controller == ControllerKind::kTheorem1)
+    for (std::size_t i = 0; i < ph.network.W.size(); ++i)
+      check(ph.network.W[i], "angle sensor " + std::to_string(i) + " (xi = " +
+                                 std::to_string(m.spec.sensors.angle_network.positions[i]) + " m)");
+  else
+    check(m.tip.P, "the tip curvature sensor");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
