@@ -502,12 +502,28 @@ TEST_P(Conformance, PhaseBoundaryAllocations) {
 TEST_P(Conformance, Deterministic) {
   SKIP_IF_REJECTED();
   const Case c = GetParam();
-  const ScenarioSpec s = case_spec(c);
+  ScenarioSpec s = case_spec(c);
+  if (!c.continuous()) {
+    // seeded sensor noise at the control rate (a continuous law needs ideal sensors): the noise source is part
+    // of what must repeat; the standard deviations are small against the readings (a 1e-4 rad m network
+    // reading noise, 1e-3 rad/m on the curvature sensors)
+    const double rate = 1.0 / (c.chain() ? 1e-3 : std::max(1e-4, s.integrator.dt));
+    for (SamplingSpec* sp : {&s.sensors.angle_network.sampling, &s.sensors.tip_curvature.sampling, &s.sensors.film.sampling}) {
+      sp->rate_hz = rate;
+      sp->noise_std = sp == &s.sensors.angle_network.sampling ? 1e-4 : 1e-3;
+    }
+  }
   CaseRun a(s), b(s);
   run_to_end(a.model, a.data);
   run_to_end(b.model, b.data);
   EXPECT_EQ(a.data.status, RunStatus::kFinished) << a.data.message;
   EXPECT_EQ(compare_bits(a.model, a.data, b.data), "");
+  if (!c.continuous()) {  // and the noise is in play: another seed gives other readings
+    s.seed += 1;
+    CaseRun other(s);
+    run_to_end(other.model, other.data);
+    EXPECT_NE(compare_bits(a.model, a.data, other.data), "") << "the seed changed nothing";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, Conformance, ::testing::ValuesIn(all_cases()),
