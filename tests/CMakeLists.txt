@@ -51,4 +51,11 @@ add_executable(tentacle_conformance_tests ${TENTACLE_CONFORMANCE_SOURCES})
 target_link_libraries(tentacle_conformance_tests PRIVATE tentacle_io GTest::gtest_main)
 target_include_directories(tentacle_conformance_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(tentacle_conformance_tests PRIVATE TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(tentacle_conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# One ctest entry per check over all cases (about 1400 gtest cases: one process each would cost more than the
+# runs); a failing entry's output names the cases. Re-run one with --gtest_filter='*Conformance.<Check>/*<case>*'.
+foreach(check EndsAsDocumented SensorsReadTheFreeInterval EnergyOrDecay RecordedTorqueIsApplied ImexMatchesConvergedRk4
+        DataMoves NoAllocationInStep PhaseBoundaryAllocations Deterministic)
+  add_test(NAME conformance.${check} COMMAND tentacle_conformance_tests --gtest_filter=*Conformance.${check}/*)
+  set_tests_properties(conformance.${check} PROPERTIES TIMEOUT 900)
+endforeach()
+add_test(NAME conformance.harness COMMAND tentacle_conformance_tests --gtest_filter=ConformanceHarness.*)
