@@ -238,7 +238,10 @@ inline ScenarioSpec case_spec(const Case& c, double dt = 0.0) {
   });
   if (c.chain()) {
     if (c.controller == ControllerKind::kTheorem1) {
-      // the angle network of Sequence 1 on the rig, with the rig's gains scaled like experiment.yaml's (K ~ EI)
+      // the angle network of Sequence 1 on the rig. The paper gives no rig gains for law (4.2): k1 = 20 (Sequence
+      // 1's) and k2 = 0.3 (experiment.yaml's K2: the rig's motor saturates with k2 = 8), kappa_d = -1 rad/m (and
+      // 0.2 on q), a target the 0.2 s run approaches (measured; with 0.5 rad/m on q the 3-D chain's implicit
+      // step stops converging at 0.16 s under the proximal lock, a solver_failed run)
       const ScenarioSpec seq1 = load_paper("seq1.yaml");
       s.sensors.angle_network = seq1.sensors.angle_network;
       set_controller(s, [&](ControllerSpec& k) {

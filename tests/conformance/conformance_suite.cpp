@@ -22,16 +22,12 @@
 #include "support/alloc_counter.hpp"
 
 namespace tentacle::conformance {
-double probe_energy(const Case& c, double dt, bool damped, double* e0);
 namespace {
 
 class Conformance : public ::testing::TestWithParam<Case> {
  protected:
-  /// The case's spec, or a skip when the documented outcome is a rejection (checked by EndsAsDocumented).
-  bool runnable() {
-    if (expectation(GetParam()).rejected) return false;
-    return true;
-  }
+  /// False when the documented outcome is a rejection (checked by EndsAsDocumented): nothing to run.
+  bool runnable() const { return !expectation(GetParam()).rejected; }
 };
 
 #define SKIP_IF_REJECTED()                                                                          \
@@ -155,12 +151,6 @@ EnergyRun energy_run(const Case& c, double dt, bool damped) {
   });
   out.drift = std::abs(prev - out.e0);
   return out;
-}
-
-double probe_energy_impl(const Case& c, double dt, bool damped, double* e0) {
-  const EnergyRun r = energy_run(c, dt, damped);
-  *e0 = r.e0;
-  return r.drift;
 }
 
 TEST_P(Conformance, EnergyOrDecay) {
@@ -530,5 +520,4 @@ INSTANTIATE_TEST_SUITE_P(Paper, Conformance, ::testing::ValuesIn(all_cases()),
                          [](const ::testing::TestParamInfo<Case>& info) { return case_name(info.param); });
 
 }  // namespace
-double probe_energy(const Case& c, double dt, bool damped, double* e0) { return probe_energy_impl(c, dt, damped, e0); }
 }  // namespace tentacle::conformance
