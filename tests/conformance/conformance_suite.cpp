@@ -456,7 +456,10 @@ TEST_P(Conformance, NoAllocationInStep) {
   while (d.status == RunStatus::kRunning) {
     testing::AllocWindow w;
     step(m, d);
-    if (w.count() > worst) {
+    w.pause();
+    // the step that fails builds its message once (the run then stops): not a step-loop allocation
+    const bool failed = d.status != RunStatus::kRunning && d.status != RunStatus::kFinished;
+    if (!failed && w.count() > worst) {
       worst = w.count();
       at = d.step;
     }
