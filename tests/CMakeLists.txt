@@ -44,18 +44,17 @@ if(NOT TENTACLE_SANITIZE)
 endif()
 
 # The conformance suite (issue 7 §4): one parameterised suite over plant x dimension x controller x timing x
-# lock pattern x scheme (tests/conformance/conformance_*.cpp; not *_test.cpp, so the loop above skips it). Its own
+# lock pattern x scheme (tests/conformance/conformance_*.cpp; not *_test.cpp, so the loop above skips them). Its own
 # executable: it replaces the global operator new to count allocations (tests/support/alloc_counter.hpp).
-file(GLOB TENTACLE_CONFORMANCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/conformance/conformance_*.cpp)
-add_executable(tentacle_conformance_tests ${TENTACLE_CONFORMANCE_SOURCES})
-target_link_libraries(tentacle_conformance_tests PRIVATE tentacle_io GTest::gtest_main)
-target_include_directories(tentacle_conformance_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(tentacle_conformance_tests PRIVATE TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(tentacle_conformance_suite conformance/conformance_suite.cpp conformance/conformance_alloc_counter.cpp)
+target_link_libraries(tentacle_conformance_suite PRIVATE tentacle_io GTest::gtest_main)
+target_include_directories(tentacle_conformance_suite PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(tentacle_conformance_suite PRIVATE TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One ctest entry per check over all cases (about 1400 gtest cases: one process each would cost more than the
 # runs); a failing entry's output names the cases. Re-run one with --gtest_filter='*Conformance.<Check>/*<case>*'.
 foreach(check EndsAsDocumented SensorsReadTheFreeInterval EnergyOrDecay RecordedTorqueIsApplied ImexMatchesConvergedRk4
         DataMoves NoAllocationInStep PhaseBoundaryAllocations Deterministic)
-  add_test(NAME conformance.${check} COMMAND tentacle_conformance_tests --gtest_filter=*Conformance.${check}/*)
+  add_test(NAME conformance.${check} COMMAND tentacle_conformance_suite --gtest_filter=*Conformance.${check}/*)
   set_tests_properties(conformance.${check} PROPERTIES TIMEOUT 900)
 endforeach()
-add_test(NAME conformance.harness COMMAND tentacle_conformance_tests --gtest_filter=ConformanceHarness.*)
+add_test(NAME conformance.harness COMMAND tentacle_conformance_suite --gtest_filter=ConformanceHarness.*)

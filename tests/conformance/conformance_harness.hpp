@@ -133,7 +133,7 @@ inline Expectation expectation(const Case& c) {
     // issue 7 §1: "a controlled phase whose sensors all lie on locked segments is an input error naming them";
     // the tip curvature sensor sits on the locked distal segment. Today this validates (known bug).
     e.rejected = true;
-    e.message_parts = {"phases[0]", "tip_curvature"};
+    e.message_parts = {"phases[0]", "the tip curvature sensor", "lies on locked segment"};
     e.why = "the only sensor of the law (the tip curvature sensor) lies on the locked distal segment (issue 7 §1)";
   }
   return e;

@@ -12,6 +12,10 @@
 // file includes it plainly. Allocations are counted only on the thread that opened a window and only while
 // it is open (thread-local flag and counter: gtest's own bookkeeping on other threads is not counted, and
 // an assertion message built outside the window is not either). Windows do not nest.
+// Also kept: a process-wide count of every operator new (all threads, since start), for tests that difference
+// it around a call: tentacle::test::allocations() and tentacle::test::AllocationScope; TENTACLE_ALLOC_COUNTER_DEFINE
+// is accepted as another name of TENTACLE_ALLOC_COUNTER_IMPLEMENTATION.
+#include <atomic>
 #include <cstddef>
 
 namespace tentacle::testing {
@@ -20,6 +24,7 @@ namespace alloc_detail {
 // constant-initialised thread-locals (no TLS constructor runs inside operator new)
 inline thread_local bool t_counting = false;
 inline thread_local long t_count = 0;
+inline std::atomic<long> g_count{0};  // every operator new of the process
 }  // namespace alloc_detail
 
 /// Opens a counting window on this thread; closes it on destruction (or at stop()).
@@ -41,17 +46,36 @@ class AllocWindow {
 
 }  // namespace tentacle::testing
 
+namespace tentacle::test {
+/// Global operator new calls of this executable since it started (all threads).
+inline long allocations() { return tentacle::testing::alloc_detail::g_count.load(); }
+/// Counts the allocations (all threads) of a scope: AllocationScope s; ...; s.count().
+class AllocationScope {
+ public:
+  AllocationScope() : start_(allocations()) {}
+  [[nodiscard]] long count() const { return allocations() - start_; }
+
+ private:
+  long start_;
+};
+}  // namespace tentacle::test
+
+#if defined(TENTACLE_ALLOC_COUNTER_DEFINE) && !defined(TENTACLE_ALLOC_COUNTER_IMPLEMENTATION)
+#define TENTACLE_ALLOC_COUNTER_IMPLEMENTATION
+#endif
 #ifdef TENTACLE_ALLOC_COUNTER_IMPLEMENTATION
 #include <cstdlib>
 #include <new>
 
 namespace tentacle::testing::alloc_detail {
 inline void* counted_malloc(std::size_t n) {
+  ++g_count;
   if (t_counting) ++t_count;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 inline void* counted_aligned(std::size_t n, std::align_val_t a) {
+  ++g_count;
   if (t_counting) ++t_count;
   const std::size_t al = static_cast<std::size_t>(a);
   if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
