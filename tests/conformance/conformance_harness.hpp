@@ -328,20 +328,6 @@ inline Channels controlled_error(const Model& m, const Data& d) {
   return e;
 }
 
-/// tau = offset + dy . y + dy_rate . y_rate + dkappa kappa + dkappa_rate kappa_rate (control/controller.hpp),
-/// evaluated on the given readings, channel ch.
-inline double law_torque(const LinearLaw& law, const Readings& r, int ch, int film_segment) {
-  double tau = law.offset[ch];
-  if (law.dy[ch].size() > 0) tau += law.dy[ch].dot(r.y[ch]) + law.dy_rate[ch].dot(r.y_rate[ch]);
-  if (film_segment > 0) {
-    if (ch == 0)
-      tau += law.dkappa[ch] * r.film_kappa[film_segment - 1] + law.dkappa_rate[ch] * r.film_kappa_rate[film_segment - 1];
-  } else {
-    tau += law.dkappa[ch] * r.kappa_m[ch] + law.dkappa_rate[ch] * r.kappa_m_rate[ch];
-  }
-  return tau;
-}
-
 /// max |a - b|, infinity on a size mismatch.
 inline double max_diff(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   if (a.size() != b.size()) return INFINITY;

@@ -215,18 +215,31 @@ struct TorqueCheck {
   double at_law = 0.0, at_restep = 0.0;
 };
 
+// The law's torque on readings r, recomputed from the phase's design gains and the laws as the headers state them
+// (not through the Controller object): Theorem 1, (4.2) as in theorem1_controller.hpp,
+//   tau = tau_d + G (k1 (omega~^d - omega~) - k2 omega~_t),  omega~ = sum_i y_i / chi_bar over the sensors in use;
+// Theorem 2, (4.5) as in theorem2_controller.hpp, tau = tau_d + K1 (kappa_d - kappa_m) - K2 kappa_m_t, on the tip
+// sensor or (theta only) on the film of segment `source`.
 double law_on(const Model& m, const Data& d, const Readings& r, int ch) {
   const PhaseDesign& des = d.designs.back();
-  if (des.kind == ControllerKind::kTheorem2 && des.t2.gains.source > 0) {  // the film law (theorem2_controller.hpp)
+  if (ch >= m.plant.n_channels) return 0.0;
+  if (des.kind == ControllerKind::kTheorem1) {
+    const Theorem1Gains& g = des.t1.gains;
+    double sum = 0.0, sum_rate = 0.0;
+    for (std::size_t i = 0; i < g.used.size(); ++i)
+      if (g.used[i]) {
+        sum += r.y[ch](static_cast<Eigen::Index>(i));
+        sum_rate += r.y_rate[ch](static_cast<Eigen::Index>(i));
+      }
+    return g.tau_d[ch] + g.G * (g.k1[ch] * (g.wsv_d[ch] - sum / g.chi_bar) - g.k2[ch] * sum_rate / g.chi_bar);
+  }
+  const Theorem2Gains& g = des.t2.gains;
+  if (g.source > 0) {
     if (ch > 0) return 0.0;
-    const Theorem2Gains& g = des.t2.gains;
     const auto k = static_cast<std::size_t>(g.source - 1);
     return g.tau_d[0] + g.K1[0] * (g.kappa_d[0] - r.film_kappa[k]) - g.K2[0] * r.film_kappa_rate[k];
   }
-  LinearLaw law;
-  EXPECT_TRUE(d.controller->linear_law(law));
-  (void)m;
-  return law_torque(law, r, ch, 0);
+  return g.tau_d[ch] + g.K1[ch] * (g.kappa_d[ch] - r.kappa_m[ch]) - g.K2[ch] * r.kappa_m_rate[ch];
 }
 
 TEST_P(Conformance, RecordedTorqueIsApplied) {
@@ -396,6 +409,21 @@ TEST_P(Conformance, ImexMatchesConvergedRk4) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
+// Whether the feedback rows a DistributedData refers to lie inside `owner` (they are pointers on this base; a Data
+// that owns them by value has nothing to check).
+template <class Rows>
+bool points_into(const Rows& rows, const Data& owner) {
+  if constexpr (std::is_pointer_v<typename Rows::value_type>) {
+    const char* lo = reinterpret_cast<const char*>(&owner);
+    const char* hi = lo + sizeof(Data);
+    for (const auto* p : rows) {
+      const char* q = reinterpret_cast<const char*>(p);
+      if (p != nullptr && q >= lo && q < hi) return true;
+    }
+  }
+  return false;
+}
+
 // A Data moved mid-run (into a std::vector) keeps stepping exactly like an unmoved twin.
 TEST_P(Conformance, DataMoves) {
   SKIP_IF_REJECTED();
@@ -415,15 +443,9 @@ TEST_P(Conformance, DataMoves) {
   // A Data that points into itself cannot be moved: the copy would keep pointing at the moved-from object.
   // Until Data owns its composed feedback rows (issue 7 §3), stepping the moved Data reads the moved-from
   // vectors (a crash on the distributed plant with a continuous law), so the comparison is not run then.
-  const char* lo = reinterpret_cast<const char*>(&moving);
-  const char* hi = lo + sizeof(Data);
-  for (int ch = 0; ch < 2; ++ch)
-    for (const Eigen::VectorXd* p : {moving.plant.fb_a[ch], moving.plant.fb_b[ch]}) {
-      const char* q = reinterpret_cast<const char*>(p);
-      if (p != nullptr && q >= lo && q < hi)
-        FAIL() << "Data holds a pointer into itself (DistributedData::fb_a/fb_b -> Data::fb_a/fb_b): a moved Data "
-                  "would step on the moved-from rows (segfault); the stepping comparison is skipped";
-    }
+  if (points_into(moving.plant.fb_a, moving) || points_into(moving.plant.fb_b, moving))
+    FAIL() << "Data holds a pointer into itself (DistributedData::fb_a/fb_b -> Data::fb_a/fb_b): a moved Data "
+              "would step on the moved-from rows (segfault); the stepping comparison is skipped";
   std::vector<Data> store;
   store.push_back(std::move(moving));
   store.reserve(4);  // and once more: a reallocation moves it again
