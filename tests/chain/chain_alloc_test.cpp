@@ -1,9 +1,9 @@
-// chain_step allocates nothing and is deterministic. Counts every global operator new of this test
-// executable while chain_step runs.
+// chain_step allocates nothing and is deterministic. Counts every global operator new of this thread while
+// chain_step runs (the shared counting harness, tests/support/alloc_counter.hpp).
 #include <gtest/gtest.h>
 
-#define TENTACLE_ALLOC_COUNTER_DEFINE
-#include "support/alloc_counter.hpp"  // the counting operator new shared by all plants' allocation tests
+#define TENTACLE_ALLOC_COUNTER_IMPLEMENTATION  // this executable's one definition of the counting operator new
+#include "support/alloc_counter.hpp"
 #include "tentacle/plant/chain/chain_step.hpp"
 
 using namespace tentacle;
@@ -23,13 +23,13 @@ Eigen::VectorXd busy_run(int dim, long* allocations) {
   const ChainModel m = compile_chain(s, g);
   ChainData d = make_chain_data(m);
   ChainInput u = make_chain_input(m);
-  const long before = tentacle::test::allocations();
+  tentacle::testing::AllocWindow window;
   for (int i = 0; i < 1500; ++i) {
     u.torque = {i < 700 ? 1.5 : -0.5, dim == 3 ? 0.3 : 0.0};
     u.pressure = {i > 400 && i < 1000 ? m.spec.pneumatic.max_pressure : 0.0, 0.0};
     EXPECT_EQ(chain_step(m, d, 2e-3, u), ChainStatus::kOk);  // two substeps each
   }
-  *allocations = tentacle::test::allocations() - before;
+  *allocations = window.count();
   return d.q;
 }
 
