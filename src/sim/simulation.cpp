@@ -113,6 +113,7 @@ Model compile(const ScenarioSpec& spec) {
       for (const auto& W : p.network.W) p.network_rows.push_back(make_sparse_row(W));
     }
     p.schedule = TorqueSchedule(p.spec.torque);
+    if (m.is_chain) p.pressures = phase_pressures(spec.plant, p.spec);
     if (p.spec.controller.kind != ControllerKind::kNone &&
         (p.spec.controller.timing == ControlTiming::kSampled || p.spec.controller.kind == ControllerKind::kExternal))
       p.control_period_steps = std::max(1, static_cast<int>(std::lround(1.0 / (p.spec.controller.rate_hz * dt))));
@@ -350,13 +351,22 @@ void begin_phase(const Model& m, Data& d, int p) {
   d.phase = p;
   const PhaseModel& ph = m.phases[p];
   set_layout(m.plant, d.plant, ph.layout);
-  if (m.is_chain) d.chain_input.pressure = phase_pressures(m.spec.plant, ph.spec);
+  if (m.is_chain) d.chain_input.pressure.assign(ph.pressures.begin(), ph.pressures.end());  // same size: no allocation
   d.continuous = false;
   d.hold = false;
   PhaseDesign design;
   const ControllerSpec& c = ph.spec.controller;
   design.kind = c.kind;
   const double period = ph.control_period_steps * m.spec.integrator.dt;
+  if (c.kind == ControllerKind::kNone) {  // open loop: nothing to design (and no allocation)
+    d.control.design(c, m.plant, ph.layout, ph.design_network, d.plant.w, nullptr, period);
+    d.designs.push_back(design);
+    if (ph.spec.torque.kind == TorqueScheduleSpec::Kind::kHold) {
+      d.hold = true;
+      d.tau_cmd = last_applied;
+    }
+    return;
+  }
   const std::array<Eigen::VectorXd, 2> w_now = design_state(m, d);
   Eigen::VectorXd reading;
   if (c.kind == ControllerKind::kTheorem2) reading = design_reading(m, c);
@@ -472,6 +482,7 @@ Data make_data(const Model& m, const ExternalControllers& external) {
   }
   Data d;
   d.external.assign(m.phases.size(), nullptr);
+  d.designs.reserve(m.phases.size());  // an open-loop phase change allocates nothing
   for (std::size_t p = 0; p < external.size(); ++p) d.external[p] = external[p];
   d.plant = make_distributed_data(m.plant);
   d.rng = Rng(m.spec.seed);

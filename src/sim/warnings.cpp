@@ -13,18 +13,6 @@ namespace tentacle {
 
 namespace {
 
-// The spectral radius of the phase's zero-order-hold closed-loop map, from the controller design
-// (PhaseDesign::zoh_spectral_radius, added by the controller-design work); NaN while the design does not provide it.
-// The one place that reads it: wire it here.
-template <class Design>
-double zoh_spectral_radius(const Design& des) {
-  if constexpr (requires { des.zoh_spectral_radius; }) {
-    return static_cast<double>(des.zoh_spectral_radius);
-  } else {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-}
-
 // the angle between neighbouring sample tangents where it exceeds kUnderResolvedAngle somewhere: the largest one
 // (rad); otherwise some value <= kUnderResolvedAngle. A vectorised pass first (no libm), the exact angles only
 // when that pass finds a step above the threshold.
@@ -79,13 +67,13 @@ void check_warnings(const Model& m, Data& d) noexcept {
   if (m.phases.empty() || d.phase < 0) return;
   const PhaseModel& ph = m.phases[static_cast<std::size_t>(d.phase)];
   const ControllerSpec& c = ph.spec.controller;
-  const bool controlled = d.controller != nullptr;
+  const bool controlled = d.control.law() != nullptr;
   const bool sampled = controlled && !d.continuous;
 
   // sampled loop unstable: once per phase begun
   while (w.phases_checked < static_cast<int>(d.designs.size())) {
     const std::size_t p = static_cast<std::size_t>(w.phases_checked++);
-    const double rho = zoh_spectral_radius(d.designs[p]);
+    const double rho = d.designs[p].zoh_spectral_radius;  // NaN where not computed (continuous, external)
     const bool phase_sampled = m.phases[p].spec.controller.timing != ControlTiming::kContinuous;
     if (phase_sampled && d.designs[p].kind != ControllerKind::kNone && rho > 1.0)
       w.note(WarningKind::kSampledLoopUnstable, m.phases[p].t_start, rho);

@@ -13,7 +13,8 @@ using namespace test;
 
 const std::vector<std::string> kCoarse = {"--set", "plant.nodes=8", "--set",
                                           "plant.initial={kind: constant_curvature, kappa: [5, 0]}", "--set",
-                                          "phases[0].duration=0.05", "--set", "output.snapshots=[]"};
+                                          "phases[0].duration=0.05", "--set", "output.snapshots=[]",
+                                          "--set", "sensors.angle_network.width=0.25"};
 const std::string kCoarseWarning =
     "warning: plant.initial.kappa[0] = 5: turns more than 0.5 rad between neighbouring nodes (|kappa| l / "
     "plant.nodes = 0.625): the grid does not resolve the arm; raise plant.nodes\n";

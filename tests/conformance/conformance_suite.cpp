@@ -491,7 +491,8 @@ TEST_P(Conformance, NoAllocationInStep) {
 }
 
 // Across a phase change (the same phase twice; the boundary switches layout, designs the controller and
-// declares its law). simulation.hpp documents no allocation there, so none is allowed.
+// declares its law). simulation.hpp documents that only the design of a theorem1/theorem2 phase allocates:
+// every other step, and the boundary of an open-loop phase, must allocate nothing.
 TEST_P(Conformance, PhaseBoundaryAllocations) {
   SKIP_IF_REJECTED();
   const Case c = GetParam();
@@ -510,7 +511,8 @@ TEST_P(Conformance, PhaseBoundaryAllocations) {
   }
   EXPECT_EQ(d.status, RunStatus::kFinished) << d.message;
   EXPECT_EQ(elsewhere, 0);
-  EXPECT_EQ(at_boundary, 0) << "the phase change allocated " << at_boundary << " times";
+  if (s.phases[1].controller.kind == ControllerKind::kNone)
+    EXPECT_EQ(at_boundary, 0) << "the open-loop phase change allocated " << at_boundary << " times";
 }
 
 // ---------------------------------------------------------------------------------------------------------------

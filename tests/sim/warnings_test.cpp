@@ -65,7 +65,7 @@ TEST(Warnings, TorqueSaturationAtTheLimit) {
                                     "controller.torque_limit=0.5", "phases[0].duration=0.5", "output.snapshots=[]"});
   Counter ref([](const Model&, const Data& d, double& v) {
     v = std::abs(d.tau_cmd[0]);
-    return d.controller != nullptr && v >= 0.5;
+    return d.control.law() != nullptr && v >= 0.5;
   });
   const RunSummary s = run_with(spec, &ref);
   ASSERT_EQ(s.status, RunStatus::kFinished) << s.message;
@@ -85,6 +85,7 @@ TEST(Warnings, UnderResolvedShape) {
   // a constant-curvature start of 5 rad/m on 8 intervals: 0.625 rad between neighbouring nodes
   const ScenarioSpec spec = load_repo_scenario(
       "scenarios/paper/seq1.yaml", {"plant.nodes=8", "plant.initial={kind: constant_curvature, kappa: [5, 0]}",
+                                    "sensors.angle_network.width=0.25",  // >= one grid interval, 1/8 m
                                     "phases[0].duration=0.05", "output.snapshots=[]"});
   Counter ref([](const Model& m, const Data& d, double& v) {
     const auto& w = d.plant.w[0];
@@ -250,16 +251,9 @@ TEST(Warnings, CheckWarningsByHandMatchesTheLoop) {
   }
 }
 
-// kSampledLoopUnstable reads PhaseDesign::zoh_spectral_radius (the controller-design work adds it): the issue's
-// reproduction, the defaults sampled at 1 kHz with Theorem 1 (k2 = 8), diverges at 0.024 s
-template <class Design>
-bool design_has_zoh_radius() {
-  return requires(Design p) { p.zoh_spectral_radius; };
-}
-
+// kSampledLoopUnstable reads PhaseDesign::zoh_spectral_radius: the reproduction, the defaults sampled at
+// 1 kHz with Theorem 1 (k2 = 8), diverges at 0.024 s
 TEST(Warnings, SampledLoopUnstable) {
-  if (!design_has_zoh_radius<PhaseDesign>())
-    GTEST_SKIP() << "PhaseDesign::zoh_spectral_radius is not in this build yet (branch h-core)";
   const ScenarioSpec spec = load_repo_scenario(
       "scenarios/paper/seq1.yaml",
       {"controller.timing=sampled", "controller.rate_hz=1000", "phases[0].duration=0.1", "output.snapshots=[]"});

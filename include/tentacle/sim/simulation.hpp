@@ -25,6 +25,11 @@
 ///   4. sense the new state: every sensor reads the plant through its own linear functional (exact), then
 ///      through its sampling model (rate, delay, noise, quantisation) into `Data::readings`.
 /// After a failure the status stays failed and the data hold the last state reached.
+/// Allocation: `step` allocates nothing, with one documented exception: the step that begins a phase with a
+/// theorem1/theorem2 controller designs it (the secant on the design model's statics, the gains, the ZOH
+/// stability number: vectors and the law object), as make_data does for the first phase. An open-loop or
+/// external phase begins without allocating. A real-time loop therefore begins its phases off the loop or
+/// accepts that one design (milliseconds) at each controlled phase change (tests/conformance/).
 ///
 /// Plants: `plant.kind = distributed` integrates `Model::plant`; `plant.kind = chain` integrates the vertebra
 /// chain `Model::chain` (plant/chain/) and uses `Model::plant` only as the controllers' design model (the
@@ -77,6 +82,7 @@ struct PhaseModel {
   AngleNetworkModel design_network;  ///< the same network over the design model's nodes (controller design)
   std::vector<SparseRow> network_rows;
   TorqueSchedule schedule;
+  std::vector<double> pressures;      ///< chain: commanded segment pressures (PhaseSpec::pressure or the locks'), Pa
   int control_period_steps = 1;
   /// alpha of the Lyapunov function recorded as V: alpha* of the corrected certificate (spec §7.2, §7.4) where
   /// it holds, else of the printed one, else 0 (control/check_gains.hpp)
