@@ -9,6 +9,7 @@
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/io/run_writer.hpp"
 #include "tentacle/io/scenario_yaml.hpp"
+#include "tentacle/sim/warnings.hpp"
 
 using namespace tentacle;
 
@@ -78,6 +79,15 @@ int main(int argc, char** argv) {
     if (*val) {
       const auto spec = cli::load_valid_scenario(vscenario, vsets);
       if (!spec) return cli::kExitInvalid;
+      // what only the first phase's design can tell (sim/warnings.hpp): an unstable sampled loop is valid input
+      // that diverges, so validate warns; later phases are designed from the state they start in, during the run
+      {
+        const Model model = compile(*spec);
+        Data data = make_data(model);
+        check_warnings(model, data);
+        const WarningStat& w = data.warnings[WarningKind::kSampledLoopUnstable];
+        if (w.count > 0) std::cerr << "warning: " << warning_message(WarningKind::kSampledLoopUnstable, w) << "\n";
+      }
       std::cout << vscenario << ": valid (" << spec->phases.size() << " phase" << (spec->phases.size() == 1 ? "" : "s")
                 << ")\n";
       return cli::kExitOk;

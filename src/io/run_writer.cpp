@@ -45,6 +45,7 @@ json phase_json(const Model& m, const PhaseModel& ph, const PhaseDesign* des) {
   const char* kind = "none";
   if (ph.spec.controller.kind == ControllerKind::kTheorem1) kind = "theorem1";
   if (ph.spec.controller.kind == ControllerKind::kTheorem2) kind = "theorem2";
+  if (ph.spec.controller.kind == ControllerKind::kExternal) kind = "external";
   p["controller"] = kind;
   p["sensing_begin"] = ph.sensing_begin;
   if (m.has_network)

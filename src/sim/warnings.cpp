@@ -137,7 +137,7 @@ std::string warning_message(WarningKind k, const WarningStat& s) {
              when + " (up to " + v + " joints)";
     case WarningKind::kUnderResolved:
       return "under-resolved shape: neighbouring tangents more than 0.5 rad apart" + when + " (up to " + v +
-             " rad): refine the grid (plant.nodes; on the chain plant.chain.links)";
+             " rad): refine the grid (plant.nodes; on the chain plant.vertebrae)";
     case WarningKind::kTorqueSaturation:
       return "torque saturation: the command sat at controller.torque_limit" + when + " (|tau| = " + v + " N m)";
     case WarningKind::kSingularPosition:

@@ -2,6 +2,7 @@
 // warnings in summary.json's "warnings" (kind, count, first_time, worst, message); output.timeseries: false.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_util.hpp"
@@ -25,6 +26,28 @@ TEST(CliWarnings, ValidatePrintsWarningsAndStaysValid) {
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find(": valid"), std::string::npos) << r.out;
   EXPECT_EQ(r.err, kCoarseWarning);
+}
+
+// The reproduction: a file with only a name, run with Theorem 1 on the defaults (sampled at 1 kHz, k2 = 8)
+// diverges; validate says so before the run (the zero-order-hold closed loop's spectral radius, sim/warnings.hpp).
+TEST(CliWarnings, ValidateWarnsOfAnUnstableSampledLoopThatThenDiverges) {
+  TempDir tmp;
+  std::ofstream(tmp / "minimal.yaml") << "name: minimal\n";
+  const std::vector<std::string> args = {tmp / "minimal.yaml", "--set", "controller.kind=theorem1"};
+  const CliResult v = run_cli(tmp.path(), concat({"validate"}, args));
+  EXPECT_EQ(v.rc, 0) << v.err;
+  EXPECT_EQ(v.err.rfind("warning: sampled loop unstable: the zero-order-hold closed loop of 1 phase has spectral radius ", 0), 0u)
+      << v.err;
+  const CliResult r = run_cli(tmp.path(), concat({"run", "--quiet"}, args));
+  EXPECT_EQ(r.rc, 1) << r.err;  // diverged, as the warning said
+  const auto s = nlohmann::json::parse(read_text(tmp / "tentacle-out/summary.json"));
+  EXPECT_EQ(s["status"], "diverged");
+  // at 10 kHz (dt = 1e-4) the same loop is stable: no warning
+  const CliResult fast = run_cli(tmp.path(), concat({"validate"}, {tmp / "minimal.yaml", "--set",
+                                                                   "controller.kind=theorem1", "--set",
+                                                                   "controller.rate_hz=10000", "--set", "integrator.dt=1e-4"}));
+  EXPECT_EQ(fast.rc, 0) << fast.err;
+  EXPECT_EQ(fast.err, "");
 }
 
 TEST(CliWarnings, RunPrintsValidationWarningsAndWritesRuntimeOnesToTheSummary) {

@@ -267,7 +267,7 @@ struct LimitsSpec {
   unsigned long long max_rows = 2000000;           ///< timeseries.csv rows
   unsigned long long max_snapshot_rows = 2000000;  ///< shapes.csv rows (snapshots x nodes per snapshot)
   unsigned long long max_nodes = 100000;           ///< plant.nodes
-  unsigned long long max_links = 10000;            ///< plant.chain.links
+  unsigned long long max_links = 10000;            ///< plant.vertebrae on a chain run (its rigid links)
   unsigned long long max_phases = 10000;           ///< entries of phases
   unsigned long long max_sensors = 1000;           ///< sensors.angle_network.positions (when enabled)
   /// sensor weights compiled, phases x sensors x (plant.nodes + 1) doubles (8 bytes each)
