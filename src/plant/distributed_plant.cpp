@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tentacle/core/diagnostics.hpp"
+#include "tentacle/scenario/validate.hpp"
 
 namespace tentacle {
 
@@ -161,23 +162,7 @@ Diagnostics validate_distributed(const PlantSpec& p, const IntegratorSpec& integ
     }
   }
   for (std::size_t j = 0; j < patterns.size(); ++j) {
-    const std::vector<int>& lk = patterns[j];
-    const std::string f = "lock_patterns[" + std::to_string(j) + "]";
-    bool ok = true;
-    for (int k : lk)
-      if (k < 1 || k > K) {
-        d.add(f, int_list(lk), "segment " + std::to_string(k) + " is not an index in 1.." + std::to_string(K));
-        ok = false;
-      }
-    const std::set<int> set(lk.begin(), lk.end());
-    if (set.size() != lk.size()) {
-      d.add(f, int_list(lk), "must not repeat a segment");
-      ok = false;
-    }
-    if (!ok || set.empty()) continue;
-    const int m = static_cast<int>(set.size());
-    if (*set.rbegin() != m && *set.begin() != K - m + 1)
-      d.add(f, int_list(lk), "the locked segments must be the first ones, the last ones or all (one free interval)");
+    check_lock_pattern(d, "lock_patterns[" + std::to_string(j) + "]", patterns[j], K);
   }
   return d;
 }

@@ -261,31 +261,6 @@ void check_controller(Diagnostics& d, const Context& c, const std::string& prefi
   if (tg.kind == TargetShapeSpec::Kind::kTable) check_table(d, c, prefix + ".target", tg.s, tg.theta, tg.q);
 }
 
-// Locked segments (spec §3.3): valid indices, no repeats, and a proximal run, a distal run or all.
-void check_locked(Diagnostics& d, const std::string& prefix, const std::vector<int>& locked, int K) {
-  bool ok = true;
-  for (std::size_t j = 0; j < locked.size(); ++j)
-    if (locked[j] < 1 || locked[j] > K) {
-      d.add(prefix + "[" + std::to_string(j) + "]", std::to_string(locked[j]),
-            "must be a segment index in 1.." + std::to_string(K));
-      ok = false;
-    }
-  const std::set<int> set(locked.begin(), locked.end());
-  if (set.size() != locked.size()) {
-    d.add(prefix, list_text(locked), "must not repeat a segment");
-    ok = false;
-  }
-  if (!ok || set.empty()) return;
-  const int m = static_cast<int>(set.size());
-  const bool proximal = *set.rbegin() == m;      // {1..m}
-  const bool distal = *set.begin() == K - m + 1;  // {K-m+1..K}
-  if (!proximal && !distal)
-    d.add(prefix, list_text(locked),
-          "the locked segments must be the first ones (proximal, e.g. [1]), the last ones (distal, e.g. [" +
-              std::to_string(K) + "]) or all " + std::to_string(K) +
-              ": the plant solves one free interval, which starts at the base or ends at the tip (spec §3.3)");
-}
-
 void check_torque(Diagnostics& d, const std::string& prefix, const TorqueScheduleSpec& t) {
   using K = TorqueScheduleSpec::Kind;
   if (t.kind == K::kStep) non_negative(d, prefix + ".at", t.at);
@@ -302,7 +277,7 @@ void check_phases(Diagnostics& d, const Context& c) {
     const PhaseSpec& ph = phases[i];
     if (positive(d, p + ".duration", ph.duration)) multiple_of_dt(d, p + ".duration", ph.duration, c.dt, c.dt_ok, 1);
     const std::size_t n_before_lock = d.items().size();
-    check_locked(d, p + ".locked", ph.locked, K);
+    check_lock_pattern(d, p + ".locked", ph.locked, K);
     // a controlled phase's sensors must see the free interval [s_a, s_b] (sensing/sensing_domain.hpp)
     if (d.items().size() == n_before_lock && K > 0 && std::is_sorted(c.spec.plant.segments.begin(), c.spec.plant.segments.end()))
       check_phase_sensing(d, c.spec, ph, p + ".controller");
@@ -498,6 +473,32 @@ void check_base_pose_and_loads(Diagnostics& d, const Context& c) {
 }
 
 }  // namespace
+
+// Locked segments (spec §3.3): valid indices, no repeats, and a proximal run, a distal run or all.
+void check_lock_pattern(Diagnostics& d, const std::string& prefix, const std::vector<int>& locked, int K) {
+  bool ok = true;
+  for (std::size_t j = 0; j < locked.size(); ++j)
+    if (locked[j] < 1 || locked[j] > K) {
+      d.add(prefix + "[" + std::to_string(j) + "]", std::to_string(locked[j]),
+            "must be a segment index in 1.." + std::to_string(K));
+      ok = false;
+    }
+  const std::set<int> set(locked.begin(), locked.end());
+  if (set.size() != locked.size()) {
+    d.add(prefix, list_text(locked), "must not repeat a segment");
+    ok = false;
+  }
+  if (!ok || set.empty()) return;
+  const int m = static_cast<int>(set.size());
+  const bool proximal = *set.rbegin() == m;      // {1..m}
+  const bool distal = *set.begin() == K - m + 1;  // {K-m+1..K}
+  if (!proximal && !distal)
+    d.add(prefix, list_text(locked),
+          "the locked segments must be the first ones (proximal, e.g. [1]), the last ones (distal, e.g. [" +
+              std::to_string(K) + "]) or all " + std::to_string(K) +
+              ": the plant solves one free interval, which starts at the base or ends at the tip (spec §3.3)");
+}
+
 
 Diagnostics validate(const ScenarioSpec& spec) { return validate(spec, ValidateOptions{}); }
 

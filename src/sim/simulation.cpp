@@ -389,13 +389,11 @@ void begin_phase(const Model& m, Data& d, int p) {
     d.continuous = true;
     compose_feedback(m, d, ph);
   }
-  if (law != nullptr && !d.continuous && c.kind != ControllerKind::kExternal) {
-    const std::array<Eigen::VectorXd, 2> v_now =
-        m.is_chain ? std::array<Eigen::VectorXd, 2>{Eigen::VectorXd::Zero(m.plant.n_nodes),
-                                                    Eigen::VectorXd::Zero(m.plant.n_nodes)}
-                   : d.plant.v;
+  // the distributed plant only: on a chain run the design model is not the plant simulated, and its number does not
+  // predict the chain's loop (the experiment's Theorem 2 film loop: 146 on the design model, stable on the chain)
+  if (law != nullptr && !d.continuous && c.kind != ControllerKind::kExternal && !m.is_chain) {
     design.zoh_spectral_radius =
-        zoh_spectral_radius(m, ph, *law, w_now, v_now, c.kind == ControllerKind::kTheorem2 ? &reading : nullptr);
+        zoh_spectral_radius(m, ph, *law, w_now, d.plant.v, c.kind == ControllerKind::kTheorem2 ? &reading : nullptr);
   }
   d.designs.push_back(std::move(design));
   if (law == nullptr && ph.spec.torque.kind == TorqueScheduleSpec::Kind::kHold) {

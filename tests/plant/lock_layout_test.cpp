@@ -170,7 +170,7 @@ TEST(CompileDistributed, RejectsNegativeStiffnessAndBadLocks) {
   IntegratorSpec integ;
   const std::string msg = compile_error(p, integ, {{3}, {1, 1}});
   EXPECT_NE(msg.find("plant.theta.EI = -0.1: must be > 0"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("lock_patterns[0] = [3]: segment 3 is not an index in 1..2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("lock_patterns[0][0] = 3: must be a segment index in 1..2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("lock_patterns[1] = [1, 1]: must not repeat a segment"), std::string::npos) << msg;
 }
 

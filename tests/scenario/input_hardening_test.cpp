@@ -64,15 +64,24 @@ TEST(InputHardening, AliasBombInTheMergedControllerIsLinear) {
 
 // A 1.5 MB controller of unknown keys, over several phases: was 12 s and 800 MB in the merge.
 TEST(InputHardening, HugeControllerMapMergesOnlyTheSchemaKeys) {
-  std::string y = "controller:\n";
-  for (int i = 0; i < 62000; ++i) y += "  unknown_key_" + std::to_string(i) + ": 1\n";
-  y += "phases:\n";
-  for (int i = 0; i < 20; ++i) y += "  - {name: p" + std::to_string(i) + ", controller: {k1: 3}}\n";
-  ASSERT_GT(y.size(), 1'400'000u);
-  Diagnostics d;
+  // n unknown controller keys and 20 phases that each merge the scenario controller: the merge must be linear
+  // in the input (it was 12 s and 800 MB at 1.5 MB). Timed at n and 2n: the CPU time doubles (ratio 2) when
+  // linear and quadruples when quadratic; the ratio, unlike a wall-clock bound, holds under the sanitizers too.
+  auto file = [](int n) {
+    std::string y = "controller:\n";
+    for (int i = 0; i < n; ++i) y += "  unknown_key_" + std::to_string(i) + ": 1\n";
+    y += "phases:\n";
+    for (int i = 0; i < 20; ++i) y += "  - {name: p" + std::to_string(i) + ", controller: {k1: 3}}\n";
+    return y;
+  };
+  const std::string half = file(31000), full = file(62000);
+  ASSERT_GT(full.size(), 1'400'000u);
+  Diagnostics dh, d;
   ScenarioSpec s;
-  const double t = seconds_of([&] { s = parse_scenario(y, {}, d); });
-  EXPECT_LT(t, 5.0);
+  const double th = seconds_of([&] { s = parse_scenario(half, {}, dh); });
+  const double t = seconds_of([&] { s = parse_scenario(full, {}, d); });
+  EXPECT_LT(t / th, 3.0) << "t(31000 keys) = " << th << " s, t(62000 keys) = " << t << " s";
+  EXPECT_EQ(dh.items().size(), 31000u);
   EXPECT_EQ(d.items().size(), 62000u);  // each unknown key once, under controller.
   ASSERT_EQ(s.phases.size(), 20u);
   EXPECT_EQ(s.phases[19].controller.k1, (Channels{3, 3}));

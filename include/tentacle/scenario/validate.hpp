@@ -62,6 +62,10 @@ struct ValidateOptions {
 
 /// Every semantic problem of `spec`; empty when it is valid.
 Diagnostics validate(const ScenarioSpec& spec);
+
+/// The lock-pattern rule (spec §3.3), shared with compile_distributed: indices in 1..n_segments, no repeats, and
+/// a proximal run, a distal run or all (one free interval). Problems are named `field` / `field[j]`.
+void check_lock_pattern(Diagnostics& d, const std::string& field, const std::vector<int>& locked, int n_segments);
 Diagnostics validate(const ScenarioSpec& spec, const ValidateOptions& options);
 
 }  // namespace tentacle

@@ -119,7 +119,8 @@ struct PhaseDesign {
   /// x_k -> x_{k+1} with x = (w, v) on the free nodes, where the law reads the design model's sensors exactly
   /// (ideal, undelayed: the film rate as the exact rate) at t_k, holds its command (no limits), and the real
   /// plant integrator advances one period. > 1: the sampled loop is unstable (a warning). NaN where not
-  /// computed: continuous timing, no controller, an external controller, all segments locked.
+  /// computed: continuous timing, no controller, an external controller, all segments locked, and chain runs
+  /// (there the design model is not the plant simulated: its map does not predict the chain's loop).
   double zoh_spectral_radius = std::numeric_limits<double>::quiet_NaN();
 };
 
