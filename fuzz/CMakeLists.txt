@@ -19,7 +19,10 @@ add_executable(scenario_fuzzer
   ${PROJECT_SOURCE_DIR}/src/scenario/checks.cpp
   ${PROJECT_SOURCE_DIR}/src/core/diagnostics.cpp
   ${PROJECT_SOURCE_DIR}/src/plant/chain/chain_from_spec.cpp
-  ${PROJECT_SOURCE_DIR}/src/plant/chain/validate.cpp)
+  ${PROJECT_SOURCE_DIR}/src/plant/chain/validate.cpp
+  ${PROJECT_SOURCE_DIR}/src/plant/chain/compile.cpp
+  ${PROJECT_SOURCE_DIR}/src/plant/loads.cpp
+  ${PROJECT_SOURCE_DIR}/src/sensing/sensing_domain.cpp)
 target_include_directories(scenario_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(scenario_fuzzer PRIVATE Eigen3::Eigen yaml-cpp)
 target_compile_options(scenario_fuzzer PRIVATE ${TENTACLE_FUZZ_FLAGS})
