@@ -84,10 +84,7 @@ void apply_one(YAML::Node& root, const std::string& text, Diagnostics& d) {
     const Schema::Entry* entry = schema->find(seg.key);
     if (!here.empty()) here += '.';
     here += seg.key;
-    if (entry == nullptr) {
-      const std::string moved = moved_key_rule(here);
-      return d.add("--set " + here, "", moved.empty() ? unknown_key_rule(seg.key, schema->keys()) : moved);
-    }
+    if (entry == nullptr) return d.add("--set " + here, "", unknown_key_rule(seg.key, schema->keys()));
     if (seg.index) {
       if (entry->kind != Schema::Kind::kList) return d.add("--set " + here, "", "is not a list: it takes no index");
       if (!cur[seg.key].IsDefined() && seg.key == "phases") cur[seg.key] = implicit_phases();

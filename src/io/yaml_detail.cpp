@@ -68,19 +68,6 @@ std::string unknown_key_rule(std::string_view key, const std::vector<std::string
   return "unknown key (known keys: " + list + ")";
 }
 
-std::string moved_key_rule(std::string_view dotted_path) {
-  struct Moved {
-    std::string_view old_path, new_path, example;
-  };
-  static constexpr Moved moved[] = {
-      {"output.cylinder_radius", "world.cylinder.radius", "world: {cylinder: {radius: 0.1}}"},
-  };
-  for (const auto& m : moved)
-    if (m.old_path == dotted_path)
-      return "this key moved: use " + std::string(m.new_path) + " (" + std::string(m.example) + ")";
-  return "";
-}
-
 const Schema::Entry* Schema::find(std::string_view key) const {
   for (const auto& e : entries)
     if (e.key == key) return &e;

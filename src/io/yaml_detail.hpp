@@ -20,10 +20,6 @@ std::string node_text(const YAML::Node& node);
 // "unknown key (did you mean 'EI'?)", or "unknown key (known keys: a, b, ...)" when nothing is close.
 std::string unknown_key_rule(std::string_view key, const std::vector<std::string>& known);
 
-// A key that the schema moved (`output.cylinder_radius`): the rule naming its new place
-// ("moved: use world.cylinder.radius ..."), or "" for any other path. `dotted_path` has no indices.
-std::string moved_key_rule(std::string_view dotted_path);
-
 // The key tree of a scenario file, built from spec_fields.hpp: which keys exist at each level and
 // whether each is a leaf value, a nested map (section) or a list of maps (phases).
 struct Schema {

@@ -219,8 +219,7 @@ class Reader {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : node_text(kv.first);
       const std::string field = path(key.empty() ? "\"\"" : key);  // an empty key still names a field
       if (std::find(known_.begin(), known_.end(), key) == known_.end()) {
-        const std::string moved = moved_key_rule(path(key));
-        d_.add(field, "", moved.empty() ? unknown_key_rule(key, known_) : moved);
+        d_.add(field, "", unknown_key_rule(key, known_));
       } else if (!seen.insert(key).second) {
         d_.add(field, "", "duplicate key (only the first value is read)");
       }

@@ -126,9 +126,10 @@ TEST(InputHardening, AScalarDocumentGetsOneMessage) {
 }
 
 TEST(InputHardening, TheOldCylinderKeyNamesTheNewOne) {
-  const std::string moved = "this key moved: use world.cylinder.radius (world: {cylinder: {radius: 0.1}})";
-  EXPECT_EQ(problems("output: {cylinder_radius: 0.1}\n"), "output.cylinder_radius: " + moved + "\n");
-  EXPECT_EQ(problems("", {"output.cylinder_radius=0.1"}), "--set output.cylinder_radius: " + moved + "\n");
+  // the one mechanism for removed keys (spec_fields.hpp retired()), in files and through --set
+  const std::string moved = "was removed: use world.cylinder.radius";
+  EXPECT_EQ(problems("output: {cylinder_radius: 0.1}\n"), "output.cylinder_radius = 0.1: " + moved + "\n");
+  EXPECT_EQ(problems("", {"output.cylinder_radius=0.1"}), "output.cylinder_radius = 0.1: " + moved + "\n");
   Diagnostics d;
   const ScenarioSpec s = parse_scenario("world: {cylinder: {radius: 0.1}}\n", {}, d);
   EXPECT_TRUE(d.ok()) << d.to_string();

@@ -260,6 +260,7 @@ void describe(V& v, S& p) {
   v.value("snapshots", p.snapshots);
   v.value("snapshot_every", p.snapshot_every);
   v.value("timeseries", p.timeseries);
+  retired(v, "cylinder_radius", "world.cylinder.radius");  // world geometry, not an output option
 }
 
 template <class V, SpecOf<CylinderSpec> S>
