@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config clang libclang-rt-14-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-numpy python3-yaml
+  python3 python3-dev python3-matplotlib python3-numpy python3-yaml python3-pytest pybind11-dev
 )
 # optional: the MuJoCo comparison benchmark (bench/mujoco_chain_benchmark.cpp)
 if [ "${TENTACLE_WITH_MUJOCO:-0}" = "1" ]; then packages+=(libmujoco-dev); fi
