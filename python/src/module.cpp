@@ -1,0 +1,10 @@
+// tentacle._tentacle: the C++ core for Python (pybind11). The public API is the pure-Python package
+// python/tentacle/ (docs/python.md); this module holds the bindings it wraps.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_tentacle, m) {
+  m.doc() = "tentacle's C++ core (internal: use the tentacle package)";
+  m.attr("__version__") = TENTACLE_VERSION;
+}
