@@ -57,6 +57,27 @@ bool PhaseController::design(const ControllerSpec& c, const DistributedModel& mo
   return true;
 }
 
+PhaseController::PhaseController(const PhaseController& o)
+    : kind_(o.kind_), t1_(o.t1_), t2_(o.t2_), law_(o.law_), limits_(o.limits_), prev_(o.prev_), t_last_(o.t_last_),
+      ok_(o.ok_), message_(o.message_) {
+  if (o.owned_) {
+    if (kind_ == ControllerKind::kTheorem1) owned_ = std::make_unique<Theorem1Controller>(t1_.gains);
+    if (kind_ == ControllerKind::kTheorem2) owned_ = std::make_unique<Theorem2Controller>(t2_.gains);
+    law_ = owned_.get();
+  }
+}
+
+PhaseController& PhaseController::operator=(const PhaseController& o) {
+  if (this != &o) *this = PhaseController(o);
+  return *this;
+}
+
+void PhaseController::rebind(Controller* law) {
+  if (law == nullptr)
+    throw std::invalid_argument("PhaseController::rebind: expected a Controller, got a null pointer");
+  if (kind_ == ControllerKind::kExternal) law_ = law;
+}
+
 void PhaseController::attach(Controller* law, const ControllerSpec& c, double period) {
   if (law == nullptr)
     throw std::invalid_argument("PhaseController::attach: expected a Controller, got a null pointer");

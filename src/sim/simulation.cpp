@@ -465,19 +465,34 @@ Data make_data(const Model& m) {
   return make_data(m, ExternalControllers{});
 }
 
-Data make_data(const Model& m, const ExternalControllers& external) {
+namespace {
+// make_data's and rebind_external's rule on the caller's controllers (expected vs got)
+void check_external(const Model& m, const ExternalControllers& external, const char* who) {
   if (!external.empty() && external.size() != m.phases.size())
-    throw std::invalid_argument("make_data: expected 0 or " + std::to_string(m.phases.size()) +
+    throw std::invalid_argument(std::string(who) + ": expected 0 or " + std::to_string(m.phases.size()) +
                                 " external controllers (one per phase), got " + std::to_string(external.size()));
   for (std::size_t p = 0; p < m.phases.size(); ++p) {
     const bool ext = m.phases[p].spec.controller.kind == ControllerKind::kExternal;
     const bool given = p < external.size() && external[p] != nullptr;
     if (ext != given)
-      throw std::invalid_argument("make_data: phase " + std::to_string(p) + " ('" + m.phases[p].spec.name +
+      throw std::invalid_argument(std::string(who) + ": phase " + std::to_string(p) + " ('" + m.phases[p].spec.name +
                                   "') has controller.kind = " + (ext ? "external" : "not external") +
                                   ": expected " + (ext ? "a Controller" : "a null entry") + ", got " +
                                   (given ? "a Controller" : "none"));
   }
+}
+}  // namespace
+
+void rebind_external(const Model& m, Data& d, const ExternalControllers& external) {
+  check_external(m, external, "rebind_external");
+  d.external.assign(m.phases.size(), nullptr);
+  for (std::size_t p = 0; p < external.size(); ++p) d.external[p] = external[p];
+  if (d.phase >= 0 && static_cast<std::size_t>(d.phase) < external.size() && external[static_cast<std::size_t>(d.phase)])
+    d.control.rebind(external[static_cast<std::size_t>(d.phase)]);
+}
+
+Data make_data(const Model& m, const ExternalControllers& external) {
+  check_external(m, external, "make_data");
   Data d;
   d.external.assign(m.phases.size(), nullptr);
   d.designs.reserve(m.phases.size());  // an open-loop phase change allocates nothing

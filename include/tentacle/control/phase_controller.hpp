@@ -45,6 +45,14 @@ struct TorqueLimits {
 
 class PhaseController {
  public:
+  PhaseController() = default;
+  /// A copy runs on its own: a designed law is re-created from the copied design (the laws are stateless), an
+  /// attached (external) law is shared (the caller's object: rebind() gives the copy another one).
+  PhaseController(const PhaseController& o);
+  PhaseController& operator=(const PhaseController& o);
+  PhaseController(PhaseController&&) noexcept = default;
+  PhaseController& operator=(PhaseController&&) noexcept = default;
+  ~PhaseController() = default;
   /// Designs the phase's law from the design model (allocating; off the loop). `c.kind` kTheorem1 uses
   /// `network` (weights over the design model's nodes); kTheorem2 uses `reading` (its sensor as a functional of
   /// the design model's nodes, or null); kNone designs nothing (ok). w_now: the design model's state at the
@@ -55,6 +63,10 @@ class PhaseController {
   /// Uses the caller's controller (not owned; must outlive the phase) with the limits of `c`. Throws
   /// std::invalid_argument when law is null.
   void attach(Controller* law, const ControllerSpec& c, double period);
+  /// Replaces an attached law by `law` (a copy of the data with its own copy of the caller's controller), keeping
+  /// the limits and the last command. No effect unless kind() is kExternal. Throws std::invalid_argument when law
+  /// is null.
+  void rebind(Controller* law);
 
   /// One command at time t (s): the law on the readings, then the limits; the result is also last().
   /// noexcept, no allocation (the law's compute must not allocate). No law: zero torque.

@@ -158,6 +158,9 @@ struct Data {
 // std::vector, between steps, and the moved-to Data continues the run bit for bit (tests/sim/data_move_test.cpp).
 static_assert(std::is_nothrow_move_constructible_v<Data> && std::is_nothrow_move_assignable_v<Data>,
               "Data must be nothrow movable");
+// A Data can be copied (a branch of a run: the copy continues bit for bit like the original); the copy shares the
+// caller's external controllers until rebind_external gives it its own.
+static_assert(std::is_copy_constructible_v<Data> && std::is_copy_assignable_v<Data>, "Data must be copyable");
 
 /// Compiles a validated spec (validation runs again here; InputError lists every problem).
 Model compile(const ScenarioSpec& spec);
@@ -188,6 +191,10 @@ std::vector<double> get_state(const Model& m, const Data& d);
 /// Throws std::invalid_argument on a wrong size (expected vs got) or a run that has stopped. Not for the loop
 /// (may allocate).
 void set_state(const Model& m, Data& d, std::span<const double> state);
+/// Gives `d` other caller's controllers (e.g. a copy of the data gets copies of the originals): the same shape
+/// and rules as make_data's `external`; the current phase's attached law is replaced, its limits and last command
+/// kept. Throws std::invalid_argument as make_data does.
+void rebind_external(const Model& m, Data& d, const ExternalControllers& external);
 /// One step, as described above. Returns the status after the step.
 RunStatus step(const Model& m, Data& d);
 /// Time of the data, s.
