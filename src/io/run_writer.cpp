@@ -8,23 +8,22 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
 #include <string_view>
 
 #include "tentacle/io/checked_file.hpp"
 #include "tentacle/io/output_directory.hpp"
+#include "tentacle/io/run_summary.hpp"
 #include "tentacle/io/scenario_yaml.hpp"
-#include "tentacle/scenario/enum_names.hpp"
 #include "tentacle/sim/monitor.hpp"
+#include "tentacle/sim/record_schedule.hpp"
 #include "tentacle/sim/run.hpp"
 
 namespace tentacle {
 
 namespace {
 
-using json = nlohmann::json;
 namespace fs = std::filesystem;
 
 // shortest round-trip form (fmt's "{}", the same bytes), format string compiled
@@ -32,45 +31,6 @@ inline void put_number(fmt::memory_buffer& buf, double x) { fmt::format_to(std::
 // the same into a char array with room for it (a double takes at most 24 characters)
 inline char* put_number(char* p, double x) { return fmt::format_to(p, FMT_COMPILE("{}"), x); }
 constexpr std::size_t kMaxNumberChars = 32;
-
-json channels_json(const Channels& c, int n) {
-  json j = json::array();
-  for (int i = 0; i < n; ++i) j.push_back(c[i]);
-  return j;
-}
-
-json phase_json(const Model& m, const PhaseModel& ph, const PhaseDesign* des) {
-  const int nc = m.plant.n_channels;
-  json p = {{"name", ph.spec.name}, {"t_start", ph.t_start}, {"t_end", ph.t_end}, {"locked", ph.spec.locked}};
-  const char* kind = "none";
-  if (ph.spec.controller.kind == ControllerKind::kTheorem1) kind = "theorem1";
-  if (ph.spec.controller.kind == ControllerKind::kTheorem2) kind = "theorem2";
-  if (ph.spec.controller.kind == ControllerKind::kExternal) kind = "external";
-  p["controller"] = kind;
-  p["sensing_begin"] = ph.sensing_begin;
-  if (m.has_network)
-    p["network"] = {{"Lambda", ph.network.Lambda}, {"chi_bar", ph.network.chi_bar}, {"chi_tip", ph.network.chi_tip},
-                    {"G", std::isfinite(ph.network.G) ? json(ph.network.G) : json(nullptr)}};
-  if (des == nullptr) return p;
-  if (des->kind == ControllerKind::kTheorem1) {
-    const auto& t = des->t1;
-    p["design_ok"] = t.ok;
-    if (!t.ok) p["design_message"] = t.message;
-    p["tau_d"] = channels_json(t.gains.tau_d, nc);
-    p["wsv_d"] = channels_json(t.gains.wsv_d, nc);
-    p["wsv_literal"] = channels_json(t.wsv_lit, nc);
-    p["kappa_literal_tip"] = channels_json(t.kappa_lit_tip, nc);
-    p["target_kappa"] = channels_json(t.kappa_target, nc);
-  } else if (des->kind == ControllerKind::kTheorem2) {
-    const auto& t = des->t2;
-    p["design_ok"] = t.ok;
-    p["tau_d"] = channels_json(t.gains.tau_d, nc);
-    p["target_kappa"] = channels_json(t.gains.kappa_d, nc);
-    p["active_length"] = t.active_length;
-  }
-  p["lyapunov_alpha"] = channels_json(des->alpha, nc);
-  return p;
-}
 
 }  // namespace
 
@@ -88,15 +48,14 @@ struct RunDirectoryWriter::Impl {
   }
   fmt::memory_buffer buf;
   std::vector<char> line;  // one timeseries row
-  long long every = 1;
-  std::vector<long long> snap_steps;
-  std::size_t next_snap = 0;
+  RecordSchedule schedule;
   std::vector<double> row, last_row;
   std::vector<char> present, last_present;
   Eigen::Matrix<double, Eigen::Dynamic, 8> shape;
+  std::string summary;  // summary.json as written
 
   void record(const Model& model, const Data& data, long long k) {
-    if (k % every == 0 || k == model.total_steps) {
+    if (schedule.row_due(k)) {
       monitor->evaluate(model, data, row, present);
       last_row = row;  // same sizes after the first row: no allocation
       last_present = present;
@@ -111,21 +70,18 @@ struct RunDirectoryWriter::Impl {
         ts->write(std::string_view(line.data(), static_cast<std::size_t>(p - line.data())));
       }
     }
-    while (next_snap < snap_steps.size() && snap_steps[next_snap] <= k) {
-      if (snap_steps[next_snap] == k) {
-        monitor->shape(model, data, shape);
-        buf.clear();
-        for (int i = 0; i < shape.rows(); ++i) {
-          put_number(buf, data.t);
-          for (int c = 0; c < 8; ++c) {
-            buf.push_back(',');
-            put_number(buf, shape(i, c));
-          }
-          buf.push_back('\n');
+    if (schedule.snapshot_due(k)) {
+      monitor->shape(model, data, shape);
+      buf.clear();
+      for (int i = 0; i < shape.rows(); ++i) {
+        put_number(buf, data.t);
+        for (int c = 0; c < 8; ++c) {
+          buf.push_back(',');
+          put_number(buf, shape(i, c));
         }
-        shapes->write(buf);
+        buf.push_back('\n');
       }
-      ++next_snap;
+      shapes->write(buf);
     }
   }
 };
@@ -154,17 +110,8 @@ void RunDirectoryWriter::on_start(const Model& model, const Data& data) {
   }
   w.shapes->write(std::string_view("t,s,theta,q,x,y,z,kappa_theta,kappa_q\n"));
 
-  // sampling and snapshot step indices
-  const double dt = w.spec.integrator.dt;
-  w.every = w.spec.output.sample_every > 0 ? std::max(1LL, std::llround(w.spec.output.sample_every / dt)) : 1;
-  for (double t : w.spec.output.snapshots) w.snap_steps.push_back(std::llround(t / dt));
-  if (w.spec.output.snapshot_every > 0) {
-    const long long k = std::max(1LL, std::llround(w.spec.output.snapshot_every / dt));
-    for (long long s = 0; s <= model.total_steps; s += k) w.snap_steps.push_back(s);
-  }
-  std::sort(w.snap_steps.begin(), w.snap_steps.end());
-  w.snap_steps.erase(std::unique(w.snap_steps.begin(), w.snap_steps.end()), w.snap_steps.end());
-  w.next_snap = 0;
+  // sampling and snapshot step indices (sim/record_schedule.hpp)
+  w.schedule = RecordSchedule(w.spec, model);
   w.record(model, data, data.step);
 }
 
@@ -177,76 +124,20 @@ void RunDirectoryWriter::on_finish(const Model& model, const Data& data, const R
   w.shapes->close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w.started).count();
 
-  // summary.json: the final state, or after a failure the last recorded (valid) one
+  // summary.json: the final state, or after a numerical failure the last recorded (valid) one
   std::vector<double>& row = w.row;
   std::vector<char>& present = w.present;
-  const Monitor& monitor = *w.monitor;
-  const int nc = model.plant.n_channels;
-  if (data.status == RunStatus::kFinished || data.status == RunStatus::kInterrupted)
+  if (summary_reads_final_state(data.status))
     w.monitor->evaluate(model, data, row, present);
   else {
     row = w.last_row;
     present = w.last_present;
   }
-  json final_j;
-  for (std::size_t i = 0; i < row.size(); ++i)
-    if (present[i] && std::isfinite(row[i])) final_j[monitor.names()[i]] = row[i];
-  json phases = json::array();
-  for (std::size_t p = 0; p < model.phases.size(); ++p)
-    phases.push_back(phase_json(model, model.phases[p], p < data.designs.size() ? &data.designs[p] : nullptr));
-  // performance (sim/run.hpp): per phase, at step resolution
-  json performance = json::array();
-  for (const PhaseMetrics& pm : s.phases) {
-    json j = {{"phase", pm.phase}, {"peak_abs_tau_theta", pm.peak_abs_tau_theta}};
-    if (pm.has_error) {
-      j["error"] = pm.error;
-      j["initial_error"] = pm.initial_error;
-      j["final_error"] = pm.final_error;
-      j["settling_time_2pct"] = pm.settling_time_2pct;
-    }
-    performance.push_back(j);
-  }
-  json sensors = json::array();
-  for (double x : spec.sensors.angle_network.positions) sensors.push_back(x);
-  json summary = {
-      {"status", to_string(data.status)},
-      {"message", s.message},
-      {"t_end", s.t_end},
-      {"steps", s.steps},
-      {"wall_seconds", wall},
-      {"final",
-       {{"tip", {row[4], row[5], row[6]}}, {"kappa_tip", channels_json({row[7], row[8]}, 2)}, {"values", final_j}}},
-      {"scenario",
-       {{"name", spec.name},
-        {"description", spec.description},
-        {"dimension", spec.plant.dimension},
-        {"length", spec.plant.length},
-        {"segments", spec.plant.segments},
-        {"sensor_positions", sensors},
-        {"cylinder_radius", spec.world.cylinder.radius > 0 ? json(spec.world.cylinder.radius) : json(nullptr)},
-        {"phases", phases}}},
-      {"diagnostics",
-       {{"channels", nc},
-        {"nodes", model.plant.n_nodes},
-        {"dt", spec.integrator.dt},
-        {"plant", model.is_chain ? "chain" : "distributed"},
-        {"scheme", model.is_chain ? std::string("chain theta-method") : std::string(enum_name(spec.integrator.scheme))}}}};
-  summary["performance"] = performance;
-  json warnings = json::array();
-  for (int k = 0; k < kWarningKinds; ++k) {
-    const auto kind = static_cast<WarningKind>(k);
-    const WarningStat& ws = s.warnings[kind];
-    if (ws.count == 0) continue;
-    warnings.push_back({{"kind", to_string(kind)},
-                        {"count", ws.count},
-                        {"first_time", ws.first_time},
-                        {"worst", ws.worst},
-                        {"message", warning_message(kind, ws)}});
-  }
-  summary["warnings"] = warnings;
-  if (data.status != RunStatus::kFinished && data.status != RunStatus::kInterrupted) summary["failed_at"] = data.t_fail;
-  write_file_checked(w.dir / "summary.json", summary.dump(2) + "\n", (fs::path(w.display) / "summary.json").string());
+  w.summary = run_summary_json(spec, model, data, s, w.monitor->names(), row, present, wall);
+  write_file_checked(w.dir / "summary.json", w.summary, (fs::path(w.display) / "summary.json").string());
 }
+
+const std::string& RunDirectoryWriter::summary_json() const { return impl_->summary; }
 
 void write_resolved(const ScenarioSpec& spec, const fs::path& dir) {
   std::error_code ec;
@@ -260,9 +151,11 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   const Model model = compile(spec);  // throws InputError
   OutputDirectory dir(opts.out_dir, opts.force);  // lock, refuse-or-force, staging (io/output_directory.hpp)
   write_file_checked(dir.staging() / "resolved.yaml", to_yaml(spec), (fs::path(dir.display()) / "resolved.yaml").string());
-  Data data = make_data(model);
+  // make_data(model) names a phase of kind external that has no controller (InputError, exit 2)
+  Data data = opts.external.empty() ? make_data(model) : make_data(model, opts.external);
   RunDirectoryWriter writer(spec, dir.staging(), wall0, dir.display());
-  RunObserver* observers[] = {&writer};
+  std::vector<RunObserver*> observers{&writer};
+  observers.insert(observers.end(), opts.observers.begin(), opts.observers.end());
   RunControl control;
   control.stop = opts.stop;
   bool printed = false;
@@ -285,6 +178,8 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
     if (s.warnings.stat[static_cast<std::size_t>(k)].count > 0)
       out.warnings.push_back(warning_message(static_cast<WarningKind>(k), s.warnings.stat[static_cast<std::size_t>(k)]));
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.summary = s;
+  out.summary_json = writer.summary_json();
   return out;
 }
 

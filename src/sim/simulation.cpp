@@ -9,6 +9,7 @@
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "tentacle/control/check_gains.hpp"
 #include "tentacle/core/diagnostics.hpp"
@@ -40,6 +41,7 @@ const char* to_string(RunStatus s) {
     case RunStatus::kDesignFailed: return "design_failed";
     case RunStatus::kSolverFailed: return "solver_failed";
     case RunStatus::kInterrupted: return "interrupted";
+    case RunStatus::kControllerFailed: return "controller_failed";
   }
   return "unknown";
 }
@@ -402,13 +404,32 @@ void begin_phase(const Model& m, Data& d, int p) {
   }
 }
 
+// a sampled command failed (sim/simulation.hpp): the run stops at the command's time, nothing applied
+[[gnu::cold]] void controller_failed(Data& d, const Channels& tau, std::string_view why) {
+  std::string msg = "controller '" + std::string(d.control.law()->name()) + "' failed at t = " + format_number(d.t) +
+                    " s: ";
+  if (!why.empty())
+    msg += why;
+  else
+    msg += "returned a non-finite torque (" + format_number(tau[0]) + ", " + format_number(tau[1]) + ")";
+  fail(d, RunStatus::kControllerFailed, std::move(msg));
+}
+
 // the sampled command of the current step, if one is due: the phase's first step and the global instants
 // k % period == 0 (aligned with the sensors' instants); every command goes through the limits
 void issue_command(const Model& m, Data& d) {
   const PhaseModel& ph = m.phases[d.phase];
   if (d.continuous || d.control.law() == nullptr || d.cmd_step == d.step) return;
   if (d.step % ph.control_period_steps != 0 && d.step != ph.first_step) return;
-  d.tau_cmd = d.control.command(d.readings, d.t);
+  const Channels tau = d.control.command(d.readings, d.t);
+  const std::string_view why = d.control.law()->failure();
+  bool finite = true;
+  for (int ch = 0; ch < m.plant.n_channels; ++ch) finite = finite && std::isfinite(tau[ch]);
+  if (!why.empty() || !finite) [[unlikely]] {
+    controller_failed(d, tau, why);
+    return;
+  }
+  d.tau_cmd = tau;
   d.cmd_step = d.step;
 }
 
@@ -427,6 +448,7 @@ Channels initial_torque(const Model& m, Data& d) {
   }
   if (d.control.law() != nullptr && !d.continuous) {
     issue_command(m, d);  // the first step's command, through the limits
+    if (d.status != RunStatus::kRunning) return d.plant.tau;  // the controller failed: nothing applied
     tau = d.tau_cmd;
   }
   return tau;
@@ -551,6 +573,7 @@ RunStatus step(const Model& m, Data& d) {
     u.b = feedback_b(d.plant);
   } else {
     issue_command(m, d);
+    if (d.status != RunStatus::kRunning) return d.status;  // the controller failed: no step with its torque
     u.offset = d.tau_cmd;
   }
   // 3. integrate the plant, 4. sense the new state

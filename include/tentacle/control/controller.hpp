@@ -6,6 +6,11 @@
 /// with a `Readings` and apply the torque; a controller never sees the plant state. A controller whose law
 /// is linear in the readings also reports it as a `LinearLaw`, which lets the distributed plant evaluate
 /// the paper's ideal continuous-time controller implicitly (ControlTiming::kContinuous).
+///
+/// A controller that fails is a run status, not an exception: `compute` must not throw (the loop is noexcept);
+/// a controller that cannot compute (a Python law that raised, a solver that did not converge) writes NaN into
+/// `tau` and/or reports why through `failure()`. The simulation checks both after every sampled command and ends
+/// the run with RunStatus::kControllerFailed (sim/simulation.hpp), nothing applied.
 
 #include <Eigen/Core>
 #include <array>
@@ -30,6 +35,9 @@ class Controller {
   /// Fills `law` and returns true when the law is linear in the readings.
   virtual bool linear_law(LinearLaw& law) const = 0;
   [[nodiscard]] virtual std::string_view name() const = 0;
+  /// Why the last compute() failed; empty when it did not. Read after every sampled command (must not allocate);
+  /// the view must stay valid until the next compute(). Default: never fails.
+  [[nodiscard]] virtual std::string_view failure() const { return {}; }
 };
 
 }  // namespace tentacle

@@ -20,7 +20,10 @@
 /// `wall_seconds`.
 ///
 /// The writer is one observer of the run loop (RunDirectoryWriter below); run_to_directory is compile() +
-/// make_data() + sim::run() with it.
+/// make_data() + sim::run() with it (and RunOptions::observers after it). What it records is
+/// sim/record_schedule.hpp's schedule and summary.json is io/run_summary.hpp's text: another recorder using both
+/// records the same rows and the same summary. A controller that fails (status controller_failed,
+/// sim/simulation.hpp) ends the run like a numerical failure: files valid up to the last good state.
 ///
 /// Output safety (io/output_directory.hpp, docs/outputs_safety.md): run_to_directory writes the files into a
 /// staging directory beside DIR and publishes it as DIR by a rename after summary.json, so DIR never holds a
@@ -41,6 +44,7 @@
 #include "tentacle/io/output_error.hpp"
 #include "tentacle/scenario/scenario_spec.hpp"
 #include "tentacle/sim/observer.hpp"
+#include "tentacle/sim/run.hpp"
 #include "tentacle/sim/simulation.hpp"
 
 namespace tentacle {
@@ -50,6 +54,12 @@ struct RunOptions {
   bool progress = true;   ///< a progress line on stderr for runs longer than about two seconds
   bool force = false;     ///< replace an earlier run in out_dir (else refused: OutputError)
   const std::atomic<bool>* stop = nullptr;  ///< checked before every step: true ends the run as interrupted
+  /// The caller's controllers per phase, passed to make_data (sim/simulation.hpp ExternalControllers): empty =
+  /// none (a phase with controller.kind = external then throws InputError), else one entry per phase.
+  ExternalControllers external;
+  /// More observers of the run (not owned), called after the directory writer, in this order, with the same
+  /// calls (on_start, on_step, on_finish) it gets. An exception from one ends the run: nothing is published.
+  std::vector<RunObserver*> observers;
 };
 
 struct RunOutcome {
@@ -58,8 +68,10 @@ struct RunOutcome {
   double t_end = 0.0;
   long long steps = 0;
   double wall_seconds = 0.0;
-  int exit_code = 0;      ///< 0 finished, 1 numerical failure (or interrupted)
+  int exit_code = 0;      ///< 0 finished, 1 numerical or controller failure (or interrupted)
   std::vector<std::string> warnings;  ///< runtime warnings that occurred (summary.json "warnings" messages)
+  RunSummary summary;       ///< the run loop's full summary (sim/run.hpp): per-phase metrics, warnings
+  std::string summary_json; ///< the text of DIR/summary.json
 };
 
 /// The observer that writes DIR's timeseries.csv, shapes.csv and summary.json (resolved.yaml is written by
@@ -78,6 +90,8 @@ class RunDirectoryWriter final : public RunObserver {
   void on_start(const Model& m, const Data& d) override;
   void on_step(const Model& m, const Data& d) override;
   void on_finish(const Model& m, const Data& d, const RunSummary& summary) override;
+  /// The text written as summary.json (io/run_summary.hpp run_summary_json); empty before on_finish.
+  [[nodiscard]] const std::string& summary_json() const;
 
  private:
   struct Impl;

@@ -13,6 +13,9 @@
 /// The loop, per step: step(model, data) (sim/simulation.hpp); if the state is valid, check_warnings, the
 /// per-phase metrics, then every observer's on_step; then the stop request and the progress callback. It
 /// allocates nothing itself inside the loop (the metrics' storage is reserved before the first step).
+/// Every failure (numerical, a design, a controller that failed: RunStatus::kControllerFailed) ends the loop the
+/// same way: no on_step for the failed step, then on_finish. A Data that make_data returned already stopped (the
+/// first phase's design or first command failed) gets on_start and on_finish only.
 ///
 /// Per-phase metrics (RunSummary::phases), at step resolution (every state the loop sees, t = 0 included, not
 /// only recorded rows): `error` is the controller's error of the theta channel, omega~^d - omega~ (wsv_err_theta,

@@ -25,6 +25,13 @@
 ///   4. sense the new state: every sensor reads the plant through its own linear functional (exact), then
 ///      through its sampling model (rate, delay, noise, quantisation) into `Data::readings`.
 /// After a failure the status stays failed and the data hold the last state reached.
+/// A controller that fails (RunStatus::kControllerFailed): after every sampled command (step 2, and the first
+/// command of a phase, make_data's included), when the law's Controller::failure() is non-empty or a component of
+/// the command (of the plant's channels) is not finite, the run stops before integrating: d.status =
+/// kControllerFailed, d.t_fail = d.t = the command's time, d.message = "controller '<name>' failed at t = <t> s:
+/// <failure()>" (or "...: returned a non-finite torque (<theta>, <q>)"); the command is not applied (d.tau_cmd and
+/// the applied torque keep their previous values) and the data hold the last valid state. make_data returns such a
+/// data (no throw) when the first command fails. Only this failure path allocates (the message).
 /// Allocation: `step` allocates nothing, with one documented exception: the step that begins a phase with a
 /// theorem1/theorem2 controller designs it (the secant on the design model's statics, the gains, the ZOH
 /// stability number: vectors and the law object), as make_data does for the first phase. An open-loop or
@@ -105,7 +112,8 @@ struct Model {
   double t_end = 0.0;                ///< s
 };
 
-enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed, kSolverFailed, kInterrupted };
+enum class RunStatus { kRunning, kFinished, kNonFinite, kDiverged, kDesignFailed, kSolverFailed, kInterrupted,
+                       kControllerFailed };
 const char* to_string(RunStatus s);
 
 /// What the phase's controller design produced (for outputs and diagnostics).
