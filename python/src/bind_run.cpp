@@ -88,13 +88,13 @@ class Recorder final : public RunObserver {
     if ((d.step & 1023) == 0) check_signals();
   }
   void on_finish(const Model& m, const Data& d, const RunSummary& s) override {
-    if (d.status == RunStatus::kFinished || d.status == RunStatus::kInterrupted) {
+    if (summary_reads_final_state(d.status)) {
       monitor_->evaluate(m, d, row_, present_);
     } else {
       row_ = last_row_;
       present_ = last_present_;
     }
-    if (keep_) summary_json_ = run_summary_json(spec_, m, d, s, monitor_->names(), row_, present_, s.wall_seconds);
+    if (keep_ && monitor_) summary_json_ = run_summary_json(spec_, m, d, s, monitor_->names(), row_, present_, s.wall_seconds);
   }
 
   [[nodiscard]] const std::vector<std::string>& names() const { return monitor_->names(); }
@@ -120,6 +120,7 @@ class Recorder final : public RunObserver {
     }
   }
   void record(const Model& m, const Data& d) {
+    if (!keep_ && observers_.empty()) return;  // a run directory without Python observers: the writer records
     const long long k = d.step;
     if (schedule_->row_due(k)) {
       monitor_->evaluate(m, d, row_, present_);
@@ -182,19 +183,19 @@ Outcome run_one(const ScenarioSpec& spec, const std::optional<std::string>& out,
   try {
     std::shared_ptr<const Model> model;
     std::vector<std::shared_ptr<PyController>> ctrl;
+    model = std::make_shared<const Model>(compile(spec));  // C++ only: other threads run meanwhile
     {
       py::gil_scoped_acquire gil;
-      model = std::make_shared<const Model>(compile(spec));
       ctrl = controllers_for(*model, controller);
       for (auto& c : ctrl)
         if (c) c->set_interrupt(&ri);
     }
-    // observers: Python ones need the recorder; a run in memory keeps its rows
+    // the recorder: keeps the rows of a run in memory, feeds Python observers, lets Python handle signals
     const bool keep = !out.has_value();
     std::unique_ptr<Recorder> rec;
     {
       py::gil_scoped_acquire gil;
-      if (keep || !observers.empty()) rec = std::make_unique<Recorder>(spec, keep, observers, ri);
+      rec = std::make_unique<Recorder>(spec, keep, observers, ri);
     }
     PyStderrBuf errbuf;
     std::ostream log(&errbuf);
@@ -206,7 +207,7 @@ Outcome run_one(const ScenarioSpec& spec, const std::optional<std::string>& out,
       opts.stop = &ri.stop;
       opts.model = model;
       opts.external = raw(ctrl);
-      if (rec) opts.observers.push_back(rec.get());
+      opts.observers.push_back(rec.get());
       const RunOutcome r = run_to_directory(spec, opts, log);
       o.status = r.status;
       o.message = r.message;

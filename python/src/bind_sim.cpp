@@ -164,17 +164,18 @@ py::array shape_columns(DataHandle& h, int first, int count) {
 void bind_sim(py::module_& m) {
   bind_readings(m);
 
-  py::enum_<RunStatus>(m, "Status", "The state of a run (sim/simulation.hpp RunStatus); str() gives the name "
-                                    "summary.json uses")
-      .value("running", RunStatus::kRunning)
+  py::enum_<RunStatus> status(m, "Status", "The state of a run (sim/simulation.hpp RunStatus); str() gives the name "
+                                    "summary.json uses");
+  status.value("running", RunStatus::kRunning)
       .value("finished", RunStatus::kFinished)
       .value("non_finite", RunStatus::kNonFinite)
       .value("diverged", RunStatus::kDiverged)
       .value("design_failed", RunStatus::kDesignFailed)
       .value("solver_failed", RunStatus::kSolverFailed)
       .value("interrupted", RunStatus::kInterrupted)
-      .value("controller_failed", RunStatus::kControllerFailed)
-      .def("__str__", [](RunStatus s) { return std::string(to_string(s)); });
+      .value("controller_failed", RunStatus::kControllerFailed);
+  // str(): the name summary.json uses ("finished"), not "Status.finished"
+  status.attr("__str__") = py::cpp_function([](RunStatus s) { return std::string(to_string(s)); }, py::is_method(status));
 
   py::class_<ModelHandle, std::shared_ptr<ModelHandle>>(m, "Model", R"doc(A compiled scenario: immutable.
 

@@ -82,9 +82,9 @@ PyController::PyController(py::object obj, int n_channels) : obj_(std::move(obj)
     throw py::type_error("controller: expected an object with compute(t, readings) (a tentacle.Controller), got " +
                          py::repr(obj_).cast<std::string>());
   method_ = obj_.attr("compute");
-  name_ = py::hasattr(obj_, "name") && py::isinstance<py::str>(obj_.attr("name"))
-              ? obj_.attr("name").cast<std::string>()
-              : py::type::of(obj_).attr("__name__").cast<std::string>();
+  if (py::hasattr(obj_, "name") && py::isinstance<py::str>(obj_.attr("name")))
+    name_ = obj_.attr("name").cast<std::string>();
+  if (name_.empty()) name_ = py::type::of(obj_).attr("__name__").cast<std::string>();
 }
 
 PyController::~PyController() {

@@ -11,10 +11,8 @@ def check_gains(spec: ScenarioLike, gamma: Optional[float] = None) -> Dict[str, 
     the printed and the corrected conditions with their inequalities and margins, the reduced poles, and a
     suggestion when the corrected conditions fail. ``exit_status`` is 0 when every corrected condition holds
     (the command's exit code). ``gamma`` (1/s, > 0): also synthesise gains for that decay rate."""
-    text, status = _core.check_gains(_scenario(spec)._spec, gamma)
-    out = json.loads(text)
-    out["exit_status"] = status
-    return out
+    text, _ = _core.check_gains(_scenario(spec)._spec, gamma)
+    return json.loads(text)
 
 
 def synthesize(spec: ScenarioLike, gamma: float) -> List[Dict[str, Any]]:

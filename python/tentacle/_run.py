@@ -53,7 +53,7 @@ class RunResult:
     @property
     def finished(self) -> bool:
         """True when the run reached the end of its last phase."""
-        return str(self.status) == "finished"
+        return self.status == _core.Status.finished
 
     @property
     def warnings(self) -> List[Dict[str, Any]]:

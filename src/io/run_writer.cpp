@@ -148,7 +148,9 @@ void write_resolved(const ScenarioSpec& spec, const fs::path& dir) {
 
 RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, std::ostream& log) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const Model model = compile(spec);  // throws InputError
+  std::shared_ptr<const Model> compiled = opts.model;
+  if (!compiled) compiled = std::make_shared<const Model>(compile(spec));  // throws InputError
+  const Model& model = *compiled;
   OutputDirectory dir(opts.out_dir, opts.force);  // lock, refuse-or-force, staging (io/output_directory.hpp)
   write_file_checked(dir.staging() / "resolved.yaml", to_yaml(spec), (fs::path(dir.display()) / "resolved.yaml").string());
   // make_data(model) names a phase of kind external that has no controller (InputError, exit 2)

@@ -33,7 +33,10 @@ def assert_same_columns(a, b, columns=COMMON):
 
 def test_python_law_reproduces_theorem2_on_the_distributed_plant(source_dir):
     spec = tentacle.Scenario.load(source_dir / "scenarios" / "paper" / "problem_b_coil.yaml")
-    spec.set("phases[0].duration", 0.3).set("controller.timing", "sampled").set("controller.rate_hz", 500)
+    # sampled, the tip-curvature law is unstable on the PDE at the paper's gains (the run warns of a ZOH spectral
+    # radius of 1e4 and diverges in steps): small gains, no rate term, a short run
+    spec.set("output.snapshots", []).set("phases[0].duration", 0.3).set("controller.timing", "sampled")
+    spec.set("controller.rate_hz", 500).set("controller.k1", [0.1, 0.1]).set("controller.k2", [0.0, 0.0])
     spec.set("sensors.tip_curvature.sampling.rate_hz", 500)
     builtin = tentacle.run(spec, progress=False)
     assert builtin.finished
@@ -49,7 +52,7 @@ def test_python_law_reproduces_theorem2_on_the_distributed_plant(source_dir):
 
 def test_python_law_reproduces_the_experiment_on_the_chain(source_dir):
     spec = tentacle.Scenario.load(source_dir / "scenarios" / "paper" / "experiment.yaml")
-    spec.set("phases[0].duration", 0.4).set("phases[1].duration", 0.05).set("phases[2].duration", 0.3)
+    spec.set("output.snapshots", []).set("phases[0].duration", 0.4).set("phases[1].duration", 0.05).set("phases[2].duration", 0.3)
     builtin = tentacle.run(spec, progress=False)
     assert builtin.finished
     laws = {}
@@ -81,6 +84,7 @@ class PID(tentacle.Controller):
 
 def chain_pid_spec(source_dir, duration=3.0):
     spec = tentacle.Scenario.load(source_dir / "scenarios" / "paper" / "experiment.yaml")
+    spec.set("output.snapshots", [])
     spec.set("phases", [{"name": "pid", "duration": duration, "locked": [2],
                          "controller": {"kind": "external", "rate_hz": 1000}}])
     return spec
@@ -132,8 +136,8 @@ class Returns(tentacle.Controller):
 
 
 def external_default(duration=0.5):
-    return tentacle.Scenario.default().set("phases[0].duration", duration).set("controller.kind", "external") \
-        .set("controller.rate_hz", 100)
+    return tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", duration).set("controller.kind", "external") \
+        .set("controller.timing", "sampled").set("controller.rate_hz", 100)
 
 
 def test_a_controller_that_raises_fails_the_run_with_a_status(tmp_path):

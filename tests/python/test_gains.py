@@ -10,7 +10,7 @@ def test_check_gains_is_the_clis_json(cli, source_dir):
         path = source_dir / "scenarios" / "paper" / name
         p = subprocess.run([cli, "check-gains", str(path), "--json"], capture_output=True, text=True)
         got = tentacle.check_gains(tentacle.Scenario.load(path))
-        assert got.pop("exit_status") == p.returncode
+        assert got["exit_status"] == p.returncode
         assert got == json.loads(p.stdout)
     # the paper's gains fail the corrected conditions; k2 = 30 passes (README's tour)
     seq1 = tentacle.Scenario.load(source_dir / "scenarios" / "paper" / "seq1.yaml")

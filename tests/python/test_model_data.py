@@ -10,7 +10,7 @@ import tentacle
 
 def short(path=None, **sets):
     spec = tentacle.Scenario.load(path) if path else tentacle.Scenario.default()
-    spec.set("phases[0].duration", 0.2)
+    spec.set("phases[0].duration", 0.2).set("output.snapshots", [])
     for k, v in sets.items():
         spec.set(k.replace("__", "."), v)
     return spec
@@ -59,8 +59,8 @@ def test_step_matches_run_and_positions_match_shapes(source_dir):
     result = tentacle.run(spec, progress=False)
     model = tentacle.compile(spec)
     data = model.make_data()
-    status = tentacle.step(model, data, nstep=model.total_steps)
-    assert status == tentacle.Status.running  # the last step was taken; the next one ends the run
+    status = tentacle.step(model, data, nstep=model.total_steps + 5)  # stops at the end
+    assert status == tentacle.Status.finished and data.step == model.total_steps
     assert tentacle.step(model, data) == tentacle.Status.finished
     v = data.values()
     assert v["tip_x"] == result["tip_x"][-1] and v["tau_theta"] == result["tau_theta"][-1]

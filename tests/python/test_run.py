@@ -35,7 +35,7 @@ def same_run_directory(a, b):
                                       "chain/seq1.yaml"])
 def test_run_directory_is_the_clis(cli, source_dir, tmp_path, scenario):
     path = source_dir / "scenarios" / scenario
-    sets = ["output.snapshot_every=0.1"]
+    sets = ["output.snapshot_every=0.1", "output.snapshots=[]"]
     spec = tentacle.Scenario.load(path, sets)
     # short runs: every phase 0.1 s
     n = len(spec.phases)
@@ -61,20 +61,21 @@ def test_run_directory_is_the_clis(cli, source_dir, tmp_path, scenario):
 
 
 def test_result_columns_and_summary():
-    spec = tentacle.Scenario.default().set("phases[0].duration", 0.5)
+    spec = tentacle.Scenario.default().set("phases[0].duration", 0.5).set("output.snapshots", [])
     r = tentacle.run(spec, progress=False)
-    assert r.status == tentacle.Status.finished and str(r.status) == "finished"
+    assert r.status == tentacle.Status.finished and str(r.status) == "ok"  # summary.json's word
     t = r["t"]
     assert t[0] == 0.0 and t[-1] == pytest.approx(0.5)
     assert np.all(np.diff(t) > 0)
     assert r.timeseries["tip_x"].shape == t.shape
-    assert r.summary["status"] == "finished"
+    assert r.summary["status"] == "ok"
     with pytest.raises(KeyError, match="nope: no such column"):
         r["nope"]
 
 
 def test_determinism_bit_identical():
-    spec = tentacle.Scenario.default().set("phases[0].duration", 0.3).set("sensors.angle_network.sampling.noise_std", 1e-4)
+    spec = tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 0.3).set("controller.timing", "sampled") \
+        .set("controller.rate_hz", 1000).set("sensors.angle_network.sampling.noise_std", 1e-4)
     a, b = tentacle.run(spec, progress=False), tentacle.run(spec, progress=False)
     np.testing.assert_array_equal(a.rows, b.rows)
     c = tentacle.run(spec.copy().set("seed", 7), progress=False)
@@ -115,7 +116,7 @@ class StopAt(tentacle.Observer):
 
 
 def test_an_observer_that_raises_stops_the_run_and_the_files_stay_valid(tmp_path):
-    spec = tentacle.Scenario.default().set("phases[0].duration", 1.0)
+    spec = tentacle.Scenario.default().set("phases[0].duration", 1.0).set("output.snapshots", [])
     with pytest.raises(RuntimeError, match="enough"):
         tentacle.run(spec, out=tmp_path / "o", observers=[StopAt(0.2, RuntimeError("enough"))], progress=False)
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
@@ -126,7 +127,7 @@ def test_an_observer_that_raises_stops_the_run_and_the_files_stay_valid(tmp_path
 
 
 def test_keyboard_interrupt_from_python_code(tmp_path):
-    spec = tentacle.Scenario.default().set("phases[0].duration", 1.0)
+    spec = tentacle.Scenario.default().set("phases[0].duration", 1.0).set("output.snapshots", [])
     with pytest.raises(KeyboardInterrupt) as e:
         tentacle.run(spec, out=tmp_path / "o", observers=[StopAt(0.1, KeyboardInterrupt())], progress=False)
     assert e.value.result is not None and str(e.value.result.status) == "interrupted"
@@ -138,7 +139,7 @@ def test_ctrl_c_stops_a_run_cleanly(tmp_path, source_dir):
     published, and Python raises KeyboardInterrupt."""
     script = textwrap.dedent(f"""
         import os, signal, threading, tentacle
-        spec = tentacle.Scenario.default().set("phases[0].duration", 200.0).set("limits.max_rows", 1000000)
+        spec = tentacle.Scenario.default().set("phases[0].duration", 200.0)
         threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         try:
             tentacle.run(spec, out={str(tmp_path / 'o')!r}, progress=False)
@@ -155,7 +156,7 @@ def test_ctrl_c_stops_a_run_cleanly(tmp_path, source_dir):
 
 
 def test_run_many_equals_run_and_does_not_depend_on_threads():
-    specs = [tentacle.Scenario.default().set("phases[0].duration", 0.3).set("controller.k1", k) for k in (10, 20, 30, 40)]
+    specs = [tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 0.3).set("controller.k1", k) for k in (10, 20, 30, 40)]
     one = tentacle.run_many(specs, threads=1)
     two = tentacle.run_many(specs, threads=2)
     for a, b, s in zip(one, two, specs):
@@ -178,7 +179,7 @@ def test_run_many_is_faster_on_two_threads():
     process over wall time tells whether 2 cores were really used (ctest runs this test alone: RUN_SERIAL)."""
     if (os.cpu_count() or 1) < 2:
         pytest.skip("one core")
-    specs = [tentacle.Scenario.default().set("phases[0].duration", 1.0) for _ in range(4)]
+    specs = [tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 1.0) for _ in range(4)]
     tentacle.run_many(specs[:1], threads=1)  # warm up
     t0 = time.perf_counter()
     tentacle.run_many(specs, threads=1)

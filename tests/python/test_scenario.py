@@ -84,10 +84,10 @@ def test_set_and_attributes_reach_the_resolved_file(cli, source_dir, tmp_path):
     p = subprocess.run([cli, "run", str(seq2), "--out", str(tmp_path / "r"), "--quiet", "--set", "plant.theta.EI=0.2",
                         "--set", "controller.k1=[25, 15]", "--set", "phases[1].duration=2.5",
                         "--set", "phases[0].torque={kind: step, at: 1}", "--set", "phases[0].duration=0.01",
-                        "--set", "phases[1].duration=0.01"], capture_output=True, text=True)
+                        "--set", "phases[1].duration=0.01", "--set", "output.snapshots=[]"], capture_output=True, text=True)
     assert p.returncode in (0, 1), p.stderr
     cli_yaml = (tmp_path / "r" / "resolved.yaml").read_text()
-    spec.set("phases[0].duration", 0.01).set("phases[1].duration", 0.01)
+    spec.set("phases[0].duration", 0.01).set("phases[1].duration", 0.01).set("output.snapshots", [])
     assert spec.to_yaml() == cli_yaml
 
 

@@ -60,6 +60,9 @@ struct RunOptions {
   /// More observers of the run (not owned), called after the directory writer, in this order, with the same
   /// calls (on_start, on_step, on_finish) it gets. An exception from one ends the run: nothing is published.
   std::vector<RunObserver*> observers;
+  /// The model compiled from `spec` when the caller has it already (the Python binding compiles first to make its
+  /// controllers); null: run_to_directory compiles. Must be compile(spec)'s result for the same spec.
+  std::shared_ptr<const Model> model;
 };
 
 struct RunOutcome {
