@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""The Python package's costs (docs/python.md, "Benchmarks"), on the real paths:
+
+  step overhead   tentacle.step(model, data) called once per step from Python, against the same steps taken
+                  inside C++ (tentacle.step(model, data, nstep=K): one call, the loop in C++), N = 96 nodes;
+                  overhead per call = the difference per step (goal <= 1 us)
+  run vs CLI      tentacle.run(spec, out=DIR) against `tentacle run --out DIR --quiet` as a child process, on
+                  Sequence 1 (the default, 4 s); both write the same run directory (goal: within 5 %). The CLI's
+                  time includes its process start; the Python side's the call only (the interpreter is up)
+  controller      a Python tentacle.Controller at 1 kHz on Sequence 1 (controller.kind external) against the
+                  built-in Theorem 1 law sampled at 1 kHz: the difference per call is the cost of a call
+  run_many        8 independent Sequence 1 runs on 1 and on 2 threads (the GIL released): the speedup
+
+Each figure is the median of --repeat runs (after one warm-up), wall time, with the load average printed:
+numbers on a loaded machine are not meaningful.
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_benchmark.py [--repeat 15] [--cli build/tentacle]
+"""
+import argparse
+import os
+import shutil
+import statistics
+import subprocess
+import tempfile
+import time
+
+import tentacle
+
+
+def median_time(fn, repeat):
+    fn()
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t0)
+    return statistics.median(out)
+
+
+class Zero(tentacle.Controller):
+    def compute(self, t, r):
+        return 0.0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--repeat", type=int, default=15)
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap.add_argument("--cli", default=os.path.join(here, "..", "build", "tentacle"))
+    args = ap.parse_args()
+    print(f"tentacle {tentacle.__version__}, load average {os.getloadavg()[0]:.2f}, {os.cpu_count()} cores")
+
+    # ---- step overhead -------------------------------------------------------------------------------------
+    spec = tentacle.Scenario.default()
+    model = tentacle.compile(spec)
+    k = 2000
+
+    def steps_python():
+        data = model.make_data()
+        step, m = tentacle.step, model
+        for _ in range(k):
+            step(m, data)
+
+    def steps_cpp():
+        data = model.make_data()
+        tentacle.step(model, data, nstep=k)
+
+    def make_only():
+        model.make_data()
+
+    t_make = median_time(make_only, args.repeat)
+    t_py = (median_time(steps_python, args.repeat) - t_make) / k
+    t_cpp = (median_time(steps_cpp, args.repeat) - t_make) / k
+    print(f"step, N = {model.n_nodes - 1}: from Python {t_py * 1e6:.3f} us per call, in C++ {t_cpp * 1e6:.3f} us per "
+          f"step: overhead {(t_py - t_cpp) * 1e6:.3f} us per call (goal <= 1 us)")
+
+    # ---- tentacle.run against the CLI -------------------------------------------------------------------------
+    tmp = tempfile.mkdtemp(prefix="tentacle-bench-")
+    try:
+        def py_run():
+            tentacle.run(spec, out=os.path.join(tmp, "py"), progress=False, force=True)
+
+        def cli_run():
+            subprocess.run([args.cli, "run", "--out", os.path.join(tmp, "cli"), "--quiet", "--force"], check=True)
+
+        t_run, t_cli = median_time(py_run, args.repeat), median_time(cli_run, args.repeat)
+        t_mem = median_time(lambda: tentacle.run(spec, progress=False), args.repeat)
+        print(f"Sequence 1 into a run directory: tentacle.run {t_run * 1e3:.1f} ms, tentacle run (process) "
+              f"{t_cli * 1e3:.1f} ms: ratio {t_run / t_cli:.3f} (goal <= 1.05); in memory {t_mem * 1e3:.1f} ms")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    # ---- a Python controller at 1 kHz -------------------------------------------------------------------------
+    sampled = spec.copy().set("controller.timing", "sampled").set("controller.rate_hz", 1000)
+    external = sampled.copy().set("controller.kind", "external")
+    m_builtin, m_ext = tentacle.compile(sampled), tentacle.compile(external)
+    calls = m_ext.total_steps  # one call per step at 1 kHz, dt = 1 ms
+
+    def run_builtin():
+        tentacle.step(m_builtin, m_builtin.make_data(), nstep=m_builtin.total_steps)
+
+    def run_python():
+        tentacle.step(m_ext, m_ext.make_data(controller=Zero()), nstep=m_ext.total_steps)
+
+    t_b, t_p = median_time(run_builtin, args.repeat), median_time(run_python, args.repeat)
+    print(f"Python controller at 1 kHz: {(t_p - t_b) / calls * 1e6:.2f} us per call more than the built-in law "
+          f"({calls} calls; run {t_p * 1e3:.1f} ms against {t_b * 1e3:.1f} ms)")
+
+    # ---- run_many -------------------------------------------------------------------------------------------------
+    specs = [spec.copy().set("controller.k1", 10 + i) for i in range(8)]
+    t1 = median_time(lambda: tentacle.run_many(specs, threads=1), max(3, args.repeat // 3))
+    t2 = median_time(lambda: tentacle.run_many(specs, threads=2), max(3, args.repeat // 3))
+    print(f"run_many, 8 runs of Sequence 1: 1 thread {t1 * 1e3:.0f} ms, 2 threads {t2 * 1e3:.0f} ms: speedup "
+          f"{t1 / t2:.2f} on {os.cpu_count()} cores")
+
+
+if __name__ == "__main__":
+    main()
