@@ -7,6 +7,12 @@ option(TENTACLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TENTACLE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TENTACLE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(TENTACLE_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+option(TENTACLE_BUILD_PYTHON "Build the Python package tentacle (python/: pybind11 extension + pure Python)" ON)
+# Debian's interpreter carries python3-numpy and python3-matplotlib (scripts/install-deps.sh); another python3
+# earlier on PATH (pyenv) may not, and FindPython3 would pick it. -DPython3_EXECUTABLE=... overrides.
+if(TENTACLE_BUILD_PYTHON AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python 3 interpreter of the package and its tests")
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -58,9 +64,14 @@ file(GLOB TENTACLE_CLI_SOURCES CONFIGURE_DEPENDS apps/tentacle/*.cpp)
 add_executable(tentacle ${TENTACLE_CLI_SOURCES})
 target_link_libraries(tentacle PRIVATE tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}"
-  TENTACLE_PLOT_SCRIPT_BUILD="${CMAKE_CURRENT_SOURCE_DIR}/python/tentacle_plot.py"
+  TENTACLE_PLOT_SCRIPT_BUILD="${CMAKE_CURRENT_BINARY_DIR}/python/tentacle_plot.py"
   TENTACLE_PLOT_SCRIPT_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/tentacle_plot.py")
 tentacle_set_warnings(tentacle)
+
+# ---- the Python package: build/python/tentacle/ (importable with PYTHONPATH=build/python) -----------
+if(TENTACLE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- tests and benchmarks --------------------------------------------------------------------
 if(TENTACLE_BUILD_TESTS)
@@ -80,9 +91,8 @@ install(TARGETS tentacle_core tentacle_io EXPORT tentacleTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS tentacle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# the script of `tentacle plot`; it imports the package tentacle.plot, installed by python/CMakeLists.txt
 install(FILES python/tentacle_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle)
-install(DIRECTORY python/tentacle_plotting DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle
-        PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle/scenarios)
 install(EXPORT tentacleTargets NAMESPACE tentacle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
 configure_package_config_file(cmake/tentacleConfig.cmake.in

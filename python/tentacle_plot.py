@@ -5,16 +5,20 @@
 
 Writes FIGDIR/<figure>.<format> (default FIGDIR = RUN_DIR/figures) and FIGDIR/manifest.json, which lists each
 figure with its title and axis labels, every figure skipped with the reason (its columns are absent), and the
-warnings. The run-directory contract is in tentacle_plotting/rundir.py, the figures in tentacle_plotting/arm.py
-and tentacle_plotting/series.py.
+warnings. The figures are the package tentacle.plot (python/tentacle/plot/): the run-directory contract is in
+tentacle/plot/rundir.py, the figures in tentacle/plot/arm.py and tentacle/plot/series.py.
 
 Exit codes: 0 figures written; 2 bad command line or missing/invalid run directory (message on stderr);
-3 matplotlib/numpy missing. Needs Debian's python3-matplotlib and python3-numpy (scripts/install-deps.sh).
+3 matplotlib/numpy or the package tentacle missing. Needs Debian's python3-matplotlib and python3-numpy
+(scripts/install-deps.sh) and the built package tentacle (importing tentacle.plot imports tentacle and its
+extension): the build tree's copy of this script, build/python/tentacle_plot.py, imports the package beside it;
+the installed one (PREFIX/share/tentacle/) the package installed by scripts/setup.sh.
 When the interpreter running this script lacks them (e.g. a pyenv python3 earlier on PATH), the script re-runs
 itself once with the system interpreter /usr/bin/python3.
 """
 
 import argparse
+import glob
 import os
 import sys
 
@@ -39,6 +43,22 @@ def _import_or_reexec():
     sys.exit(3)
 
 
+def _import_package():
+    """tentacle.plot: beside this script when a built package is there (the build tree's copy), else from the
+    path (the installed package). The source tree's python/tentacle/ has no extension: never import that one."""
+    here = os.path.realpath(os.path.dirname(os.path.abspath(__file__)))
+    built = bool(glob.glob(os.path.join(here, "tentacle", "_tentacle*")))
+    sys.path[:] = [p for p in sys.path if os.path.realpath(p or os.curdir) != here]
+    if built:
+        sys.path.insert(0, here)
+    try:
+        import tentacle.plot  # noqa: F401
+    except ImportError as e:
+        sys.stderr.write(f"tentacle_plot: the package tentacle cannot be imported ({e}); build it (cmake --build "
+                         "build) and run build/python/tentacle_plot.py, or install it (scripts/setup.sh)\n")
+        sys.exit(3)
+
+
 def _parse(argv):
     p = argparse.ArgumentParser(prog="tentacle_plot", description=__doc__.split("\n\n")[0])
     p.add_argument("run_dir", metavar="RUN_DIR", help="run directory written by the tentacle CLI")
@@ -47,7 +67,7 @@ def _parse(argv):
     p.add_argument("--max-snapshots", type=int, default=12, metavar="N",
                    help="at most N snapshots per arm figure, evenly spread, first and last kept (default 12)")
     args = p.parse_args(argv)
-    from tentacle_plotting.style import FORMATS
+    from tentacle.plot.style import FORMATS
     fmts = [f.strip().lower() for f in args.format.split(",") if f.strip()]
     bad = [f for f in fmts if f not in FORMATS]
     if not fmts or bad:
@@ -60,10 +80,10 @@ def _parse(argv):
 
 def main(argv=None):
     _import_or_reexec()
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    _import_package()
     args = _parse(sys.argv[1:] if argv is None else argv)
-    from tentacle_plotting import arm, series, style
-    from tentacle_plotting.rundir import RunDirError, load_run
+    from tentacle.plot import arm, series, style
+    from tentacle.plot.rundir import RunDirError, load_run
     try:
         run = load_run(args.run_dir)
     except RunDirError as e:

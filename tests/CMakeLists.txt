@@ -22,18 +22,20 @@ foreach(dir ${TENTACLE_TEST_DIRS})
   endif()
 endforeach()
 
-# The plotting script's own tests (tests/python, unittest). Debian's /usr/bin/python3 carries
-# python3-matplotlib (scripts/install-deps.sh); otherwise the python3 on PATH. Tests needing matplotlib
-# skip themselves when it is missing.
-if(EXISTS /usr/bin/python3)
-  set(TENTACLE_TEST_PYTHON /usr/bin/python3)
-else()
-  set(TENTACLE_TEST_PYTHON python3)
+# The Python package's tests (tests/python, pytest; unittest classes run too): one ctest entry per file, with
+# the build tree's package first on the path, and the interpreter the package was built for.
+if(TENTACLE_BUILD_PYTHON AND (NOT TENTACLE_SANITIZE OR TENTACLE_PYTHON_SANITIZER_ENV))
+  file(GLOB TENTACLE_PYTEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${TENTACLE_PYTEST_FILES})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    # PYTHONDONTWRITEBYTECODE: no __pycache__ in the source tree
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TENTACLE_CLI=$<TARGET_FILE:tentacle>;TENTACLE_SOURCE_DIR=${PROJECT_SOURCE_DIR};TENTACLE_PLOT_SCRIPT=${PROJECT_BINARY_DIR}/python/tentacle_plot.py;TENTACLE_BUILD_DIR=${PROJECT_BINARY_DIR};TENTACLE_CMAKE=${CMAKE_COMMAND};${TENTACLE_PYTHON_SANITIZER_ENV}")
+  endforeach()
 endif()
-add_test(NAME python_plot_tests
-  COMMAND ${TENTACLE_TEST_PYTHON} -m unittest discover -s tests/python
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(python_plot_tests PROPERTIES TIMEOUT 600)
 
 # The install rules and package config: a downstream project finds, links and runs the installed library.
 # (Not under the sanitizer build: the consumer is built without the sanitizer flags.)

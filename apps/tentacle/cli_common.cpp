@@ -36,7 +36,8 @@ std::string shell_quote(const std::string& s) {
 int run_plot_script(const std::string& run_dir) {
   namespace fs = std::filesystem;
   // TENTACLE_PLOT_SCRIPT overrides; else the installed copy beside this executable (PREFIX/bin/tentacle ->
-  // PREFIX/share/tentacle/tentacle_plot.py), else the source tree's (a build-tree binary)
+  // PREFIX/share/tentacle/tentacle_plot.py), else the build tree's (build/python/, beside the built package
+  // tentacle that the script imports)
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("TENTACLE_PLOT_SCRIPT")) candidates.emplace_back(env);
   std::error_code ec;
@@ -55,7 +56,15 @@ int run_plot_script(const std::string& run_dir) {
   }
   // Debian's interpreter has python3-matplotlib (scripts/install-deps.sh); another python3 on PATH may not
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " " + shell_quote(script) + " " + shell_quote(run_dir);
+#ifdef TENTACLE_PLOT_PRELOAD
+  // a sanitizer build: the extension tentacle._tentacle is built with ASan + UBSan, so the unsanitized
+  // interpreter needs their runtimes preloaded; no leak check in it (CPython leaks by design)
+  const std::string env = std::string("LD_PRELOAD=") + shell_quote(TENTACLE_PLOT_PRELOAD) +
+                          " ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" ";
+#else
+  const std::string env;
+#endif
+  const std::string cmd = env + python + " " + shell_quote(script) + " " + shell_quote(run_dir);
   const int rc = std::system(cmd.c_str());
   if (rc == -1 || !WIFEXITED(rc)) return kExitFailed;
   // the script's 2 (not a run directory) is a usage error; anything else non-zero is a failure

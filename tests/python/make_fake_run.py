@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes synthetic run directories that follow the recorder contract (python/tentacle_plotting/rundir.py),
+"""Writes synthetic run directories that follow the recorder contract (python/tentacle/plot/rundir.py),
 for testing the plotter without the C++ side. Standard library only, deterministic.
 
     python3 tests/python/make_fake_run.py OUTDIR     -> OUTDIR/{seq,coil,chain,minimal}/

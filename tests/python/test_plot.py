@@ -1,6 +1,6 @@
-"""Tests of python/tentacle_plot.py on the synthetic run directories of make_fake_run.py.
-
-    python3 -m unittest discover -s tests/python
+"""Tests of python/tentacle_plot.py and the package tentacle.plot on the synthetic run directories of
+make_fake_run.py. Run by ctest (tests/CMakeLists.txt; by hand see conftest.py) on the build tree's copy of the
+script, build/python/tentacle_plot.py (TENTACLE_PLOT_SCRIPT), which imports the built package beside it.
 
 The plotter runs as a subprocess, exactly as a user runs it. The checks: the expected figure set per scenario
 (figures whose columns are absent are skipped, not drawn empty), valid non-empty PNG/SVG files, a unit on every
@@ -22,7 +22,7 @@ import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-PLOTTER = os.path.join(ROOT, "python", "tentacle_plot.py")
+PLOTTER = os.environ.get("TENTACLE_PLOT_SCRIPT") or os.path.join(ROOT, "build", "python", "tentacle_plot.py")
 sys.path.insert(0, HERE)
 import make_fake_run  # noqa: E402
 
@@ -204,7 +204,7 @@ class BadRunDirs(unittest.TestCase):
 
 
 class CylinderAxis(unittest.TestCase):
-    """The cylinder of the 3-D figure sits on the target coil (python/tentacle_plotting/arm.py)."""
+    """The cylinder of the 3-D figure sits on the target coil (python/tentacle/plot/arm.py)."""
 
     def test_axis_of_the_paper_coil_and_points_of_the_ideal_coil_on_it(self):
         py = python_with_matplotlib()
@@ -220,11 +220,11 @@ class CylinderAxis(unittest.TestCase):
             json.dump(summary, f)
         script = (
             "import json, sys; sys.path.insert(0, sys.argv[1])\n"
-            "from tentacle_plotting.rundir import load_run\n"
-            "from tentacle_plotting.arm import cylinder_axis\n"
+            "from tentacle.plot.rundir import load_run\n"
+            "from tentacle.plot.arm import cylinder_axis\n"
             "out = [[list(map(float, v)) for v in cylinder_axis(load_run(d))] for d in sys.argv[2:]]\n"
             "print(json.dumps(out))\n")
-        res = subprocess.run([py, "-c", script, os.path.join(ROOT, "python"), paper, planar],
+        res = subprocess.run([py, "-c", script, os.path.dirname(os.path.abspath(PLOTTER)), paper, planar],
                              capture_output=True, text=True)
         self.assertEqual(res.returncode, 0, res.stderr)
         (c_paper, a_paper), (c_planar, a_planar) = json.loads(res.stdout)

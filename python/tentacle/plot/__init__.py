@@ -6,5 +6,5 @@ Modules:
   arm         arm snapshots (Figs 6, 7, 10; Fig 14 for chain runs)
   series      time series: errors (Fig 8), phase portraits (Figs 9, 11), sensors (Figs 15-16), torque
 
-The command line is python/tentacle_plot.py.
+The command line is python/tentacle_plot.py (`tentacle plot RUN_DIR`).
 """
