@@ -54,6 +54,9 @@ execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(syscon
   OUTPUT_VARIABLE platlib OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
 set(TENTACLE_PYTHON_INSTALL_DIR "${platlib}" CACHE PATH
   "Where `cmake --install --component python` puts the package tentacle (default: the interpreter's platlib)")
+# a clean replace: no file of an earlier install (a module since removed) stays importable
+install(CODE "file(REMOVE_RECURSE \"\$ENV{DESTDIR}${TENTACLE_PYTHON_INSTALL_DIR}/tentacle\")"
+  COMPONENT python EXCLUDE_FROM_ALL)
 install(TARGETS _tentacle LIBRARY DESTINATION ${TENTACLE_PYTHON_INSTALL_DIR}/tentacle
   COMPONENT python EXCLUDE_FROM_ALL)
 install(DIRECTORY tentacle/ DESTINATION ${TENTACLE_PYTHON_INSTALL_DIR}/tentacle

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Makes every figure of one tentacle run from its run directory alone (no re-run).
 
-    python3 python/tentacle_plot.py RUN_DIR [--format png,svg] [--out FIGDIR] [--max-snapshots N]
+    /usr/bin/python3 build/python/tentacle_plot.py RUN_DIR [--format png,svg] [--out FIGDIR] [--max-snapshots N]
 
 Writes FIGDIR/<figure>.<format> (default FIGDIR = RUN_DIR/figures) and FIGDIR/manifest.json, which lists each
 figure with its title and axis labels, every figure skipped with the reason (its columns are absent), and the
