@@ -61,10 +61,17 @@ tentacle_set_warnings(tentacle_io)
 
 # ---- the CLI ---------------------------------------------------------------------------------
 file(GLOB TENTACLE_CLI_SOURCES CONFIGURE_DEPENDS apps/tentacle/*.cpp)
+# `tentacle plot` from the build tree: the copy of the script beside the built package it imports (python/);
+# without the Python build, the source tree's, which imports an installed package
+if(TENTACLE_BUILD_PYTHON)
+  set(TENTACLE_PLOT_SCRIPT_BUILD ${CMAKE_CURRENT_BINARY_DIR}/python/tentacle_plot.py)
+else()
+  set(TENTACLE_PLOT_SCRIPT_BUILD ${CMAKE_CURRENT_SOURCE_DIR}/python/tentacle_plot.py)
+endif()
 add_executable(tentacle ${TENTACLE_CLI_SOURCES})
 target_link_libraries(tentacle PRIVATE tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}"
-  TENTACLE_PLOT_SCRIPT_BUILD="${CMAKE_CURRENT_BINARY_DIR}/python/tentacle_plot.py"
+  TENTACLE_PLOT_SCRIPT_BUILD="${TENTACLE_PLOT_SCRIPT_BUILD}"
   TENTACLE_PLOT_SCRIPT_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/tentacle_plot.py")
 tentacle_set_warnings(tentacle)
 
