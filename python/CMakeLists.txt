@@ -81,7 +81,7 @@ if(TENTACLE_SANITIZE)
   if(n EQUAL 2)
     list(JOIN preload ":" preload)
     # CPython leaks by design (interned objects, module state at exit): no leak check in the interpreter
-    set(TENTACLE_PYTHON_SANITIZER_ENV "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+    set(TENTACLE_PYTHON_SANITIZER_ENV "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1" "TENTACLE_SANITIZED=1"
       PARENT_SCOPE)
     target_compile_definitions(tentacle PRIVATE TENTACLE_PLOT_PRELOAD="${preload}")
   else()

@@ -82,29 +82,21 @@ def main(argv=None):
     _import_or_reexec()
     _import_package()
     args = _parse(sys.argv[1:] if argv is None else argv)
-    from tentacle.plot import arm, series, style
-    from tentacle.plot.rundir import RunDirError, load_run
+    import tentacle.plot
+    from tentacle.plot.rundir import RunDirError
     try:
-        run = load_run(args.run_dir)
+        m = tentacle.plot.make_figures(args.run_dir, args.out, args.formats, args.max_snapshots)
     except RunDirError as e:
         sys.stderr.write(f"tentacle_plot: invalid run directory: {e}\n")
         return 2
-    outdir = args.out or os.path.join(args.run_dir, "figures")
-    try:
-        os.makedirs(outdir, exist_ok=True)
-    except OSError as e:
-        sys.stderr.write(f"tentacle_plot: --out = {outdir}: cannot create directory: {e.strerror}\n")
+    except OSError as e:  # the figure directory cannot be created or written
+        sys.stderr.write(f"tentacle_plot: --out = {args.out or os.path.join(args.run_dir, 'figures')}: "
+                         f"{e.strerror or e}: {e.filename or ''}\n")
         return 2
-    for w in run.warnings:
+    for w in m["warnings"]:
         sys.stderr.write(f"tentacle_plot: warning: {w}\n")
-    style.configure()
-    writer = style.FigureWriter(outdir, args.formats)
-    arm.plot_arm(run, writer, args.max_snapshots)
-    series.plot_all(run, writer)
-    writer.write_manifest(run)
-    print(f"tentacle_plot: {len(writer.figures)} figures in {outdir}: "
-          + ", ".join(f["name"] for f in writer.figures))
-    for s in writer.skipped:
+    print(f"tentacle_plot: {len(m['figures'])} figures in {m['out']}: " + ", ".join(f["name"] for f in m["figures"]))
+    for s in m["skipped"]:
         print(f"tentacle_plot: skipped {s['name']}: {s['reason']}")
     return 0
 

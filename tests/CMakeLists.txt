@@ -34,6 +34,11 @@ if(TENTACLE_BUILD_PYTHON AND (NOT TENTACLE_SANITIZE OR TENTACLE_PYTHON_SANITIZER
     # PYTHONDONTWRITEBYTECODE: no __pycache__ in the source tree
     set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TENTACLE_CLI=$<TARGET_FILE:tentacle>;TENTACLE_SOURCE_DIR=${PROJECT_SOURCE_DIR};TENTACLE_PLOT_SCRIPT=${PROJECT_BINARY_DIR}/python/tentacle_plot.py;TENTACLE_BUILD_DIR=${PROJECT_BINARY_DIR};TENTACLE_CMAKE=${CMAKE_COMMAND};${TENTACLE_PYTHON_SANITIZER_ENV}")
+    # the thread tests measure a speedup on both cores: alone (and not under the sanitizer, whose runtime
+    # serialises allocation and distorts timing: there they check the results only)
+    if(name STREQUAL "test_threads")
+      set_tests_properties(python.${name} PROPERTIES RUN_SERIAL TRUE)
+    endif()
   endforeach()
 endif()
 

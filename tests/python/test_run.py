@@ -153,38 +153,3 @@ def test_ctrl_c_stops_a_run_cleanly(tmp_path, source_dir):
     assert time.monotonic() - t0 < 60  # it stopped long before the 200 s of simulated time
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert summary["status"] == "interrupted" and 0 < summary["t_end"] < 200
-
-
-def test_run_many_equals_run_and_does_not_depend_on_threads():
-    specs = [tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 0.3).set("controller.k1", k) for k in (10, 20, 30, 40)]
-    one = tentacle.run_many(specs, threads=1)
-    two = tentacle.run_many(specs, threads=2)
-    for a, b, s in zip(one, two, specs):
-        np.testing.assert_array_equal(a.rows, b.rows)
-        np.testing.assert_array_equal(a.rows, tentacle.run(s, progress=False).rows)
-    assert not np.array_equal(one[0].rows, one[3].rows)
-
-
-def test_run_many_names_the_bad_spec():
-    good = tentacle.Scenario.default()
-    bad = tentacle.Scenario.default().set("plant.theta.EI", -1)
-    with pytest.raises(tentacle.ScenarioError) as e:
-        tentacle.run_many([good, bad])
-    assert str(e.value).startswith("specs[1]:")
-    assert "plant.theta.EI = -1: must be > 0" in [str(p) for p in e.value.problems]
-
-
-def test_run_many_is_faster_on_two_threads():
-    """Independent runs on 2 threads against 1 (the GIL released): measurably faster on 2 cores. CPU time of the
-    process over wall time tells whether 2 cores were really used (ctest runs this test alone: RUN_SERIAL)."""
-    if (os.cpu_count() or 1) < 2:
-        pytest.skip("one core")
-    specs = [tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 1.0) for _ in range(4)]
-    tentacle.run_many(specs[:1], threads=1)  # warm up
-    t0 = time.perf_counter()
-    tentacle.run_many(specs, threads=1)
-    t1 = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    tentacle.run_many(specs, threads=2)
-    t2 = time.perf_counter() - t0
-    assert t1 / t2 > 1.3, (t1, t2)
