@@ -157,7 +157,7 @@ struct Data {
   int phase = -1;
   std::int64_t step = 0;             ///< steps taken
   RunStatus status = RunStatus::kRunning;
-  std::string message;               ///< why the run stopped (failures)
+  std::string message;               ///< why the run stopped (failures, a controller's included)
   double t_fail = 0.0;               ///< s
   Warnings warnings;                 ///< runtime warnings so far (sim/warnings.hpp; check_warnings)
 };
@@ -175,6 +175,8 @@ Model compile(const ScenarioSpec& spec);
 using ExternalControllers = std::vector<Controller*>;
 
 /// Allocates and initialises (state at t = 0, first phase begun, sensors read once, the first command issued).
+/// A first phase whose design or first command fails gives a Data already stopped (kDesignFailed,
+/// kControllerFailed: status, message, t_fail = 0), not an exception.
 /// Throws InputError naming the phase when a phase has controller.kind = external (the CLI cannot supply one).
 Data make_data(const Model& m);
 /// The same with the caller's controllers. Throws std::invalid_argument when `external` has neither 0 nor
