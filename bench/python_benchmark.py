@@ -7,8 +7,9 @@
   run vs CLI      tentacle.run(spec, out=DIR) against `tentacle run --out DIR --quiet` as a child process, on
                   Sequence 1 (the default, 4 s); both write the same run directory (goal: within 5 %). The CLI's
                   time includes its process start; the Python side's the call only (the interpreter is up)
-  controller      a Python tentacle.Controller at 1 kHz on Sequence 1 (controller.kind external) against the
-                  built-in Theorem 1 law sampled at 1 kHz: the difference per call is the cost of a call
+  controller      the film law (4.5) at 1 kHz on the vertebra chain (the experiment's Step 1), written in Python
+                  (controller.kind external) against the built-in law: the difference per call is the cost
+                  of a call
   run_many        8 independent Sequence 1 runs on 1 and on 2 threads (the GIL released): the speedup
 
 Each figure is the median of --repeat runs (after one warm-up), wall time, with the load average printed:
@@ -45,8 +46,7 @@ class Zero(tentacle.Controller):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeat", type=int, default=15)
-    here = os.path.dirname(os.path.abspath(__file__))
-    ap.add_argument("--cli", default=os.path.join(here, "..", "build", "tentacle"))
+    ap.add_argument("--cli", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build", "tentacle"))
     args = ap.parse_args()
     print(f"tentacle {tentacle.__version__}, load average {os.getloadavg()[0]:.2f}, {os.cpu_count()} cores")
 
@@ -91,20 +91,35 @@ def main():
         shutil.rmtree(tmp, ignore_errors=True)
 
     # ---- a Python controller at 1 kHz -------------------------------------------------------------------------
-    sampled = spec.copy().set("controller.timing", "sampled").set("controller.rate_hz", 1000)
-    external = sampled.copy().set("controller.kind", "external")
-    m_builtin, m_ext = tentacle.compile(sampled), tentacle.compile(external)
+    # the experiment's Step 1 on the vertebra chain (film law (4.5) at 1 kHz): the built-in law against the same law
+    # in Python (a Theorem 1 or 2 law sampled on the PDE at the paper's gains is unstable: the ideal analogue law)
+    here = os.path.dirname(os.path.abspath(__file__))
+    exp = tentacle.Scenario.load(os.path.join(here, "..", "scenarios", "paper", "experiment.yaml"))
+    exp.set("output.snapshots", []).set("phases", [{"name": "step1", "duration": 2.0, "locked": [2],
+                                                     "controller": {"film_segment": 1, "kappa_tip": [1.4, 0.0]}}])
+    design = tentacle.run(exp, progress=False).summary["scenario"]["phases"][0]
+
+    class FilmLaw(tentacle.Controller):
+        def __init__(self, tau_d, kd, k1, k2):
+            self.tau_d, self.kd, self.k1, self.k2 = tau_d, kd, k1, k2
+
+        def compute(self, t, r):
+            return self.tau_d + self.k1 * (self.kd - r.film_kappa[0]) - self.k2 * r.film_kappa_rate[0]
+
+    external = exp.copy().set("phases[0].controller.kind", "external")
+    m_builtin, m_ext = tentacle.compile(exp), tentacle.compile(external)
+    law = FilmLaw(design["tau_d"][0], design["target_kappa"][0], exp.controller.k1[0], exp.controller.k2[0])
     calls = m_ext.total_steps  # one call per step at 1 kHz, dt = 1 ms
 
     def run_builtin():
         tentacle.step(m_builtin, m_builtin.make_data(), nstep=m_builtin.total_steps)
 
     def run_python():
-        tentacle.step(m_ext, m_ext.make_data(controller=Zero()), nstep=m_ext.total_steps)
+        tentacle.step(m_ext, m_ext.make_data(controller=law), nstep=m_ext.total_steps)
 
     t_b, t_p = median_time(run_builtin, args.repeat), median_time(run_python, args.repeat)
-    print(f"Python controller at 1 kHz: {(t_p - t_b) / calls * 1e6:.2f} us per call more than the built-in law "
-          f"({calls} calls; run {t_p * 1e3:.1f} ms against {t_b * 1e3:.1f} ms)")
+    print(f"Python controller at 1 kHz on the chain: {(t_p - t_b) / calls * 1e6:.2f} us per call more than the "
+          f"built-in law ({calls} calls; run {t_p * 1e3:.1f} ms against {t_b * 1e3:.1f} ms)")
 
     # ---- run_many -------------------------------------------------------------------------------------------------
     specs = [spec.copy().set("controller.k1", 10 + i) for i in range(8)]

@@ -47,7 +47,7 @@ def _import_package():
     """tentacle.plot: beside this script when a built package is there (the build tree's copy), else from the
     path (the installed package). The source tree's python/tentacle/ has no extension: never import that one."""
     here = os.path.realpath(os.path.dirname(os.path.abspath(__file__)))
-    built = bool(glob.glob(os.path.join(here, "tentacle", "_tentacle*")))
+    built = bool(glob.glob(os.path.join(here, "tentacle", "_tentacle*.so")))  # the extension, not its .pyi
     sys.path[:] = [p for p in sys.path if os.path.realpath(p or os.curdir) != here]
     if built:
         sys.path.insert(0, here)

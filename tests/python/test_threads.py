@@ -50,8 +50,7 @@ def test_run_many_is_faster_on_two_threads():
 
 
 def test_rollout_equals_stepping_one_by_one_and_is_faster():
-    spec = tentacle.Scenario.default().set("output.snapshots", []).set("controller.timing", "sampled") \
-        .set("controller.rate_hz", 1000).set("sensors.angle_network.sampling.noise_std", 1e-4)
+    spec = tentacle.Scenario.default().set("output.snapshots", [])
     model = tentacle.compile(spec)
     datas = [model.make_data() for _ in range(4)]
     for i, d in enumerate(datas):  # different starts
@@ -69,12 +68,12 @@ def test_rollout_equals_stepping_one_by_one_and_is_faster():
         return
     t1 = t2 = float("inf")
     for _ in range(3):
-        batch = [d.copy() for d in ref]
+        batch = [d.copy() for d in ref + ref]
         t0 = time.perf_counter()
-        tentacle.rollout(model, batch, nstep=2000, threads=1)
+        tentacle.rollout(model, batch, nstep=2400, threads=1)
         t1 = min(t1, time.perf_counter() - t0)
-        batch = [d.copy() for d in ref]
+        batch = [d.copy() for d in ref + ref]
         t0 = time.perf_counter()
-        tentacle.rollout(model, batch, nstep=2000, threads=2)
+        tentacle.rollout(model, batch, nstep=2400, threads=2)
         t2 = min(t2, time.perf_counter() - t0)
     assert t1 / t2 > 1.3, (t1, t2)
