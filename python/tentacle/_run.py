@@ -135,6 +135,8 @@ def run(spec: ScenarioLike, out: Optional[Union[str, os.PathLike]] = None, *, pr
         r = getattr(e, "tentacle_result", None)
         e.result = RunResult(r, out_s) if r is not None else None
         raise
+    except OSError as e:  # the run directory's messages name the command line's option
+        raise OSError(str(e).replace("use --force", "use force=True")) from None
     return RunResult(raw, out_s)
 
 

@@ -153,3 +153,14 @@ def test_ctrl_c_stops_a_run_cleanly(tmp_path, source_dir):
     assert time.monotonic() - t0 < 60  # it stopped long before the 200 s of simulated time
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert summary["status"] == "interrupted" and 0 < summary["t_end"] < 200
+
+
+def test_an_earlier_run_is_refused_unless_force(tmp_path):
+    spec = tentacle.Scenario.default().set("phases[0].duration", 0.05).set("output.snapshots", [])
+    tentacle.run(spec, out=tmp_path / "o", progress=False)
+    before = (tmp_path / "o" / "timeseries.csv").read_bytes()
+    with pytest.raises(OSError, match="use force=True to replace it"):
+        tentacle.run(spec.copy().set("plant.theta.EI", 0.2), out=tmp_path / "o", progress=False)
+    assert (tmp_path / "o" / "timeseries.csv").read_bytes() == before  # untouched
+    r = tentacle.run(spec.copy().set("plant.theta.EI", 0.2), out=tmp_path / "o", progress=False, force=True)
+    assert r.finished and (tmp_path / "o" / "timeseries.csv").read_bytes() != before
