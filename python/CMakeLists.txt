@@ -13,6 +13,17 @@ find_package(pybind11 CONFIG REQUIRED)
 set(TENTACLE_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
 
 # ---- the extension -----------------------------------------------------------------------------
+# Link-time optimisation of the bindings through CMake's IPO (GCC: -flto=auto, LTRANS jobs in parallel and no
+# "serial compilation" warning) rather than pybind11's plain -flto; none in Debug and RelWithDebInfo, as pybind11.
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT ipo_ok LANGUAGES CXX)
+  if(ipo_ok AND CMAKE_BUILD_TYPE MATCHES "^(Release|MinSizeRel)$")
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+  endif()
+endif()
 file(GLOB TENTACLE_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(_tentacle ${TENTACLE_PYTHON_SOURCES})
 target_link_libraries(_tentacle PRIVATE tentacle_io Python3::NumPy)

@@ -247,7 +247,7 @@ struct OutputSpec {
 };
 
 /// A cylinder in the world (the coil of Problem B wraps around it): drawn in the figures, not simulated (no
-/// contact); its axis follows the target coil (python/tentacle_plotting/arm.py).
+/// contact); its axis follows the target coil (python/tentacle/plot/arm.py).
 struct CylinderSpec {
   double radius = 0.0;                 ///< m, >= 0; 0 = none
   bool operator==(const CylinderSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
