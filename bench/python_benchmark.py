@@ -123,11 +123,12 @@ def main():
 
     # ---- run_many -------------------------------------------------------------------------------------------------
     specs = [spec.copy().set("controller.k1", 10 + i) for i in range(8)]
-    t1 = median_time(lambda: tentacle.run_many(specs, threads=1), max(3, args.repeat // 3))
-    t2 = median_time(lambda: tentacle.run_many(specs, threads=2), max(3, args.repeat // 3))
-    print(f"run_many, 8 runs of Sequence 1: 1 thread {t1 * 1e3:.0f} ms, 2 threads {t2 * 1e3:.0f} ms: speedup "
-          f"{t1 / t2:.2f} on {os.cpu_count()} cores")
-
+    reps = max(5, args.repeat // 2)
+    t0 = median_time(lambda: [tentacle.run(s, progress=False) for s in specs], reps)
+    t1 = median_time(lambda: tentacle.run_many(specs, threads=1), reps)
+    t2 = median_time(lambda: tentacle.run_many(specs, threads=2), reps)
+    print(f"run_many, 8 runs of Sequence 1 in memory: one tentacle.run after another {t0 * 1e3:.0f} ms, run_many on 1 "
+          f"thread {t1 * 1e3:.0f} ms, on 2 threads {t2 * 1e3:.0f} ms: speedup {t1 / t2:.2f} on {os.cpu_count()} cores")
 
 if __name__ == "__main__":
     main()

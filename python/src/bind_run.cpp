@@ -9,6 +9,8 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <iostream>
 #include <optional>
 #include <streambuf>
@@ -350,7 +352,10 @@ void bind_run(py::module_& m) {
         std::vector<py::object> ctrl(n);
         for (std::size_t i = 0; i < n; ++i) ctrl[i] = controllers.empty() ? py::none() : py::object(controllers[i]);
         const py::list no_observers;
-        std::atomic<std::size_t> next{0}, done{0};
+        std::atomic<std::size_t> next{0};
+        std::size_t done = 0;  // guarded by mu
+        std::mutex mu;
+        std::condition_variable cv;
         const int nt = std::max(1, std::min<int>(threads, static_cast<int>(n)));
         {
           py::gil_scoped_release nogil;
@@ -359,13 +364,18 @@ void bind_run(py::module_& m) {
               if (!ri.stop.load())
                 res[i] = run_one(specs[i], outs.empty() ? std::nullopt : outs[i], force, false, ctrl[i], no_observers,
                                  ri, errors[i]);
-              done.fetch_add(1);
+              const std::lock_guard<std::mutex> lock(mu);
+              if (++done == n) cv.notify_all();
             }
           };
           std::vector<std::thread> pool;
           for (int t = 0; t < nt; ++t) pool.emplace_back(work);
-          while (done.load() < n) {  // the main thread handles signals while the workers run
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          // the main thread handles signals while the workers run (woken at once when they are done)
+          for (;;) {
+            {
+              std::unique_lock<std::mutex> lock(mu);
+              if (cv.wait_for(lock, std::chrono::milliseconds(20), [&] { return done == n; })) break;
+            }
             py::gil_scoped_acquire gil;
             if (PyErr_CheckSignals() != 0) ri.take_error(py::error_already_set());
           }
