@@ -1,5 +1,6 @@
 #include "py_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tentacle/core/diagnostics.hpp"
@@ -90,6 +91,7 @@ PyController::PyController(py::object obj, int n_channels) : obj_(std::move(obj)
 PyController::~PyController() {
   py::gil_scoped_acquire gil;
   readings_ = py::object();
+  copy_owner_ = py::object();  // the copy lives on while a view of it does
   method_ = py::object();
   obj_ = py::object();
 }
@@ -99,9 +101,23 @@ void PyController::compute(const Readings& r, Channels& tau) {
   failure_.clear();
   const double nan = std::nan("");
   try {
-    if (bound_ != &r || !readings_) {
-      readings_ = readings_view(r, n_channels_, obj_);
-      bound_ = &r;
+    const bool same_shape = copy_ != nullptr && copy_->y[0].size() == r.y[0].size() &&
+                            copy_->y[1].size() == r.y[1].size() && copy_->film_kappa.size() == r.film_kappa.size();
+    if (!same_shape) {  // the first call (sizes are fixed by the model): allocate the copy and its views once
+      auto* fresh = new Readings(r);
+      copy_owner_ = py::capsule(fresh, [](void* p) { delete static_cast<Readings*>(p); });
+      copy_ = fresh;
+      readings_ = readings_view(*copy_, n_channels_, copy_owner_);
+    } else {
+      copy_->t = r.t;
+      for (int ch = 0; ch < 2; ++ch) {
+        copy_->y[ch] = r.y[ch];  // same sizes: no allocation, the views stay valid
+        copy_->y_rate[ch] = r.y_rate[ch];
+      }
+      copy_->kappa_m = r.kappa_m;
+      copy_->kappa_m_rate = r.kappa_m_rate;
+      std::copy(r.film_kappa.begin(), r.film_kappa.end(), copy_->film_kappa.begin());
+      std::copy(r.film_kappa_rate.begin(), r.film_kappa_rate.end(), copy_->film_kappa_rate.begin());
     }
     py::object out = method_(r.t, readings_);
     double v[2] = {0.0, 0.0};

@@ -52,7 +52,10 @@ class PyController final : public Controller {
 
  private:
   py::object obj_, method_, readings_;
-  const Readings* bound_ = nullptr;  // the Readings the view object was built over
+  // the readings handed to Python: the adapter's own copy (views of the caller's Readings could outlive them),
+  // owned by a capsule that every view keeps alive; refreshed in place at each call (no allocation)
+  Readings* copy_ = nullptr;
+  py::object copy_owner_;
   std::string name_, failure_;
   int n_channels_;
   Channels last_{0.0, 0.0};

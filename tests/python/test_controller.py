@@ -172,3 +172,28 @@ def test_controller_arguments_are_checked():
         tentacle.run(spec, controller=3)
     with pytest.raises(ValueError, match="no phase is named 'x'"):
         tentacle.run(spec, controller={"x": PID(1.0)})
+
+
+class Keeps(tentacle.Controller):
+    """Keeps the readings object and a view from every call (and copies of the values)."""
+
+    def __init__(self):
+        self.kept, self.values = [], []
+
+    def compute(self, t, r):
+        self.kept.append((r, r.y[0]))
+        self.values.append((r.t, np.array(r.y[0])))
+        return 0.5  # the arm bends: the readings change
+
+
+def test_readings_kept_after_the_run_stay_valid():
+    keeps = Keeps()
+    r = tentacle.run(external_default(0.1), controller=keeps, progress=False)
+    assert r.finished and len(keeps.kept) == 10  # 100 Hz: t = 0, 0.01, ..., 0.09
+    import gc
+    gc.collect()  # the run's data are gone
+    last_t, last_y = keeps.values[-1]
+    for obj, y in keeps.kept:  # one object refreshed in place: every kept view shows the last readings
+        assert obj.t == last_t
+        np.testing.assert_array_equal(y, last_y)
+    assert not np.array_equal(keeps.values[0][1], last_y)  # the readings did change along the run
