@@ -287,7 +287,9 @@ void rethrow(std::exception_ptr e, const std::string& context) {
   } catch (const InputError& ie) {
     raise_scenario_error(ie.diagnostics(), context);
   } catch (const OutputError& oe) {
-    PyErr_SetString(PyExc_OSError, oe.what());
+    std::string msg = oe.what();  // the messages name the command line's option
+    if (const auto at = msg.find("use --force"); at != std::string::npos) msg.replace(at, 11, "use force=True");
+    PyErr_SetString(PyExc_OSError, msg.c_str());
     throw py::error_already_set();
   }
 }

@@ -3,7 +3,12 @@
 // alive; get_state/set_state; copy and reset; a batch rollout over threads.
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "bindings.hpp"
@@ -118,21 +123,61 @@ std::shared_ptr<DataHandle> new_data(const ModelHandle& mh, const py::object& co
   return std::make_shared<DataHandle>(mh.model, std::move(d), std::move(ctrl));
 }
 
-// steps with the GIL released; a KeyboardInterrupt in a Python controller stops between steps and is raised
+// Marks a data busy for one step or rollout: another thread stepping it at the same time raises.
+class BusyGuard {
+ public:
+  explicit BusyGuard(DataHandle& h) : h_(h) {
+    if (h_.busy.exchange(true))
+      throw std::runtime_error("data: in use by another step or rollout (a Data steps on one thread at a time; "
+                               "data.copy() gives another)");
+  }
+  ~BusyGuard() { h_.busy.store(false); }
+  BusyGuard(const BusyGuard&) = delete;
+  BusyGuard& operator=(const BusyGuard&) = delete;
+
+ private:
+  DataHandle& h_;
+};
+
+// The data's Python controllers report a KeyboardInterrupt to `ri` while the guard lives.
+class InterruptScope {
+ public:
+  InterruptScope(DataHandle& h, RunInterrupt& ri) : h_(h) {
+    for (auto& c : h_.controllers)
+      if (c) c->set_interrupt(&ri);
+  }
+  ~InterruptScope() {
+    for (auto& c : h_.controllers)
+      if (c) c->set_interrupt(nullptr);
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+ private:
+  DataHandle& h_;
+};
+
+// Lets Python handle signals (the GIL taken for it): a KeyboardInterrupt asks the loop to stop.
+void check_signals(RunInterrupt& ri) {
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) ri.take_error(py::error_already_set());
+}
+
+// steps with the GIL released, letting Python handle signals about every 1024 steps; a KeyboardInterrupt (Ctrl-C,
+// or raised in a Python controller) stops between steps and is raised
 RunStatus step_n(const Model& m, DataHandle& h, long long nstep) {
+  BusyGuard busy(h);
   RunInterrupt ri;
-  for (auto& c : h.controllers)
-    if (c) c->set_interrupt(&ri);
   RunStatus s = h.data.status;
   {
+    InterruptScope scope(h, ri);
     py::gil_scoped_release nogil;
     for (long long i = 0; i < nstep && !ri.stop.load(std::memory_order_relaxed); ++i) {
       s = step(m, h.data);
       if (s != RunStatus::kRunning) break;
+      if ((i & 1023) == 1023) check_signals(ri);
     }
   }
-  for (auto& c : h.controllers)
-    if (c) c->set_interrupt(nullptr);
   ri.rethrow();
   return s;
 }
@@ -371,9 +416,12 @@ currents (2, A). Size model.state_size.)doc")
                                     std::to_string(state_size(*h.model)) + ",), got " +
                                     py::type::of(x).attr("__name__").cast<std::string>());
              }
-             if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != state_size(*h.model))
+             if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != state_size(*h.model)) {
+               std::string got = "(";
+               for (py::ssize_t i = 0; i < a.ndim(); ++i) got += (i ? ", " : "") + std::to_string(a.shape(i));
                throw py::value_error("set_state: expected shape (" + std::to_string(state_size(*h.model)) +
-                                     ",), got " + py::str(x.attr("shape")).cast<std::string>());
+                                     ",), got " + got + (a.ndim() == 1 ? ",)" : ")"));
+             }
              for (py::ssize_t i = 0; i < a.shape(0); ++i)
                if (!std::isfinite(a.at(i)))
                  throw py::value_error("set_state: expected finite values, got " + format_number(a.at(i)) +
@@ -401,8 +449,12 @@ currents (2, A). Size model.state_size.)doc")
       .def("__deepcopy__", [](py::object self, py::object) { return self.attr("copy")(); })
       .def("reset",
            [](DataHandle& h) {
+             std::vector<PyObject*> done;  // one controller over several phases is reset once
              for (auto& c : h.controllers)
-               if (c && py::hasattr(c->object(), "reset")) c->object().attr("reset")();
+               if (c && std::find(done.begin(), done.end(), c->object().ptr()) == done.end()) {
+                 done.push_back(c->object().ptr());
+                 if (py::hasattr(c->object(), "reset")) c->object().attr("reset")();
+               }
              const Data fresh = make_checked(*h.model, h.external);
              h.data = fresh;  // a copy into the same buffers: views stay valid
            },
@@ -436,25 +488,49 @@ when the run ends or fails). Returns the tentacle.Status after the last step. Th
           check_pair(mh, *d);
         }
         if (nstep < 1) throw py::value_error("nstep: expected >= 1, got " + std::to_string(nstep));
+        for (std::size_t i = 0; i < datas.size(); ++i)
+          for (std::size_t j = 0; j < i; ++j)
+            if (datas[i].get() == datas[j].get())
+              throw py::value_error("rollout: datas[" + std::to_string(j) + "] and datas[" + std::to_string(i) +
+                                    "] are the same Data: expected distinct ones (data.copy())");
         if (threads < 1) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        std::vector<std::unique_ptr<BusyGuard>> busy;
+        for (const auto& d : datas) busy.push_back(std::make_unique<BusyGuard>(*d));
+        RunInterrupt ri;
+        std::vector<std::unique_ptr<InterruptScope>> scopes;
+        for (const auto& d : datas) scopes.push_back(std::make_unique<InterruptScope>(*d, ri));
         std::vector<RunStatus> out(datas.size());
         {
           py::gil_scoped_release nogil;
           std::atomic<std::size_t> next{0};
+          std::size_t done = 0;  // guarded by mu
+          std::mutex mu;
+          std::condition_variable cv;
           auto work = [&] {
             for (std::size_t i; (i = next.fetch_add(1)) < datas.size();) {
               RunStatus s = datas[i]->data.status;
-              for (long long k = 0; k < nstep; ++k)
+              for (long long k = 0; k < nstep && !ri.stop.load(std::memory_order_relaxed); ++k)
                 if ((s = step(*mh.model, datas[i]->data)) != RunStatus::kRunning) break;
               out[i] = s;
+              const std::lock_guard<std::mutex> lock(mu);
+              if (++done == datas.size()) cv.notify_all();
             }
           };
           std::vector<std::thread> pool;
-          const int n = std::min<int>(threads, static_cast<int>(datas.size()));
-          for (int t = 1; t < n; ++t) pool.emplace_back(work);
-          work();
+          const int n = std::max(1, std::min<int>(threads, static_cast<int>(datas.size())));
+          for (int t = 0; t < n && !datas.empty(); ++t) pool.emplace_back(work);
+          // the main thread handles signals meanwhile (a Ctrl-C stops every data between steps)
+          for (;;) {
+            {
+              std::unique_lock<std::mutex> lock(mu);
+              if (cv.wait_for(lock, std::chrono::milliseconds(20), [&] { return done == datas.size(); })) break;
+            }
+            check_signals(ri);
+          }
           for (auto& t : pool) t.join();
         }
+        scopes.clear();
+        ri.rethrow();
         return out;
       },
       py::arg("model"), py::arg("datas"), py::arg("nstep"), py::arg("threads") = 0,

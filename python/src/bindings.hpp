@@ -7,6 +7,7 @@
 // The public API is the pure-Python package python/tentacle/ (docs/python.md).
 #include <pybind11/pybind11.h>
 
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -39,6 +40,8 @@ struct DataHandle {
   ExternalControllers external;                           ///< raw pointers of `controllers`
   /// Buffers of the quantities computed when read (positions, curvature): (n_samples x 8), see Monitor::shape
   std::unique_ptr<struct ShapeCache> shape;
+  /// Set while a step or rollout advances the data (the GIL released): a second one at the same time raises.
+  std::atomic<bool> busy{false};
   DataHandle(std::shared_ptr<const Model> m, Data d, std::vector<std::shared_ptr<PyController>> c);
   DataHandle(const DataHandle&) = delete;
   DataHandle& operator=(const DataHandle&) = delete;

@@ -52,8 +52,9 @@ py::object readings_view(const Readings& r, int n_channels, py::handle base) {
 
 void bind_readings(py::module_& m) {
   py::class_<ReadingsView>(m, "Readings", R"doc(What the sensors deliver: the only input a controller sees
-(sensing/readings.hpp). Read-only views, valid while the data (or, in a controller call, the call) lasts;
-copy what you keep (numpy.array(r.y[0])).
+(sensing/readings.hpp). Read-only views that keep their memory alive: data.readings looks into the data (live);
+the object a controller gets is the same at every call, refreshed in place. Copy what you keep
+(numpy.array(r.y[0])).
 
 Attributes:
   t                float, s: the time of the reading
@@ -121,11 +122,18 @@ void PyController::compute(const Readings& r, Channels& tau) {
     }
     py::object out = method_(r.t, readings_);
     double v[2] = {0.0, 0.0};
-    if (PyFloat_Check(out.ptr()) || PyLong_Check(out.ptr()) || py::isinstance<py::float_>(out)) {
+    const std::string expected = n_channels_ == 1 ? "a number or shape (1,)" : "shape (2,)";
+    const bool is_bool = PyBool_Check(out.ptr()) ||
+                         (py::isinstance<py::array>(out) && out.attr("dtype").attr("kind").cast<std::string>() == "b");
+    if (is_bool) {  // True is an int to Python, never a torque
+      failure_ = "returned " + py::type::of(out).attr("__name__").cast<std::string>() + ", expected " + expected + " (N m)";
+    } else if (PyFloat_Check(out.ptr()) || PyLong_Check(out.ptr())) {
       if (n_channels_ != 1) {
         failure_ = "returned a number, expected a sequence of 2 torques (theta, q) for a 3-D arm";
       } else {
-        v[0] = out.cast<double>();
+        const double x = PyFloat_AsDouble(out.ptr());  // an int beyond a double: OverflowError, a failure below
+        if (x == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+        v[0] = x;
       }
     } else {
       py::array_t<double, py::array::forcecast> a;
@@ -133,10 +141,13 @@ void PyController::compute(const Readings& r, Channels& tau) {
         a = py::array_t<double, py::array::forcecast>::ensure(out);
       } catch (...) {
       }
-      if (!a || a.ndim() != 1 || a.shape(0) != n_channels_) {
+      PyErr_Clear();
+      const bool scalar = a && a.ndim() == 0 && n_channels_ == 1;  // a NumPy scalar (numpy.int64(1), a 0-d array)
+      if (!a || (!scalar && (a.ndim() != 1 || a.shape(0) != n_channels_))) {
         failure_ = "returned " + (a ? "shape " + shape_text(a) : py::type::of(out).attr("__name__").cast<std::string>()) +
-                   ", expected " + (n_channels_ == 1 ? "a number or shape (1,)" : "shape (2,)") + " (N m)";
-        PyErr_Clear();
+                   ", expected " + expected + " (N m)";
+      } else if (scalar) {
+        v[0] = *a.data();
       } else {
         for (int ch = 0; ch < n_channels_; ++ch) v[ch] = a.at(ch);
       }
@@ -160,6 +171,9 @@ void PyController::compute(const Readings& r, Channels& tau) {
     }
     failure_ = std::string(py::type::of(e.value()).attr("__name__").cast<std::string>()) + ": " +
                py::str(e.value()).cast<std::string>();
+    tau = {nan, nan};
+  } catch (const std::exception& e) {  // a conversion pybind11 refused (cast_error): a failure, never a crash
+    failure_ = std::string("the result could not be converted: ") + e.what();
     tau = {nan, nan};
   }
 }

@@ -18,16 +18,18 @@ class Controller:
     written so far stay valid): an exception raised by ``compute``, a result of the wrong type or shape, a
     NaN or infinite torque. A ``KeyboardInterrupt`` stops the run as ``interrupted``.
 
-    Cost: one call from the C++ loop into Python is a few microseconds (docs/python.md, "Benchmarks").
+    Cost: one call from the C++ loop into Python costs about 1 us more than a built-in law (docs/python.md,
+    "Benchmarks"), plus what the law itself does in Python.
     """
 
     #: shown in failure messages; defaults to the class name
     name: str = ""
 
     def compute(self, t: float, readings) -> Union[float, Sequence[float], np.ndarray]:
-        """The torque command at time ``t`` (s) for ``readings`` (a :class:`tentacle.Readings`: read-only
-        views valid during the call). Returns a number (2-D arm: tau_theta, N m) or ``n_channels`` numbers
-        ``(tau_theta, tau_q)``, N m."""
+        """The torque command at time ``t`` (s) for ``readings`` (a :class:`tentacle.Readings` of read-only
+        views; the same object at every call, refreshed in place: copy what you keep). Returns a number (2-D
+        arm: tau_theta, N m; a NumPy scalar too) or ``n_channels`` numbers ``(tau_theta, tau_q)``, N m. A
+        bool, a non-finite value or another shape fails the run."""
         raise NotImplementedError("a tentacle.Controller subclass must define compute(t, readings)")
 
     def reset(self) -> None:

@@ -125,18 +125,19 @@ def run(spec: ScenarioLike, out: Optional[Union[str, os.PathLike]] = None, *, pr
     A numerical failure is a status, not an exception (``result.status``, ``result.message``; the files hold
     everything up to the last good state). Raises ScenarioError for invalid input, OSError when ``out`` is
     refused or cannot be written. Ctrl-C stops the run at the next step as ``interrupted`` (the directory is
-    published) and raises KeyboardInterrupt with the partial result as ``err.result``.
+    published) and raises KeyboardInterrupt with the partial result as ``err.result``; an exception raised by an
+    observer does the same (the run ends as ``interrupted``, the exception carries ``.result``).
     """
     s = _scenario(spec)
     out_s = os.fspath(out) if out is not None else None
     try:
         raw = _core.run(s._spec, out_s, force, progress, controller, list(observers))
-    except KeyboardInterrupt as e:
+    except BaseException as e:  # Ctrl-C, an observer's exception: the run ended cleanly first
         r = getattr(e, "tentacle_result", None)
-        e.result = RunResult(r, out_s) if r is not None else None
+        if r is not None:
+            e.result = RunResult(r, out_s)
+            del e.tentacle_result
         raise
-    except OSError as e:  # the run directory's messages name the command line's option
-        raise OSError(str(e).replace("use --force", "use force=True")) from None
     return RunResult(raw, out_s)
 
 

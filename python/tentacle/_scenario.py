@@ -144,7 +144,11 @@ class Scenario:
     def get(self, path: str) -> Any:
         """The value of one field by its path (``"plant.theta.EI"``, ``"phases[0].name"``)."""
         v: Any = self.to_dict()
-        for key in _split(path):
+        try:
+            keys = _split(path)
+        except ValueError:  # phases[x]: not an index
+            raise KeyError(f"{path}: no such field") from None
+        for key in keys:
             try:
                 v = v[key]
             except (KeyError, IndexError, TypeError):

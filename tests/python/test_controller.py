@@ -197,3 +197,65 @@ def test_readings_kept_after_the_run_stay_valid():
         assert obj.t == last_t
         np.testing.assert_array_equal(y, last_y)
     assert not np.array_equal(keeps.values[0][1], last_y)  # the readings did change along the run
+
+
+@pytest.mark.parametrize("value, why", [
+    (10 ** 400, "OverflowError: int too large to convert to float"),
+    (True, "returned bool, expected a number or shape (1,) (N m)"),
+    (np.array([True]), "returned ndarray, expected a number or shape (1,) (N m)"),
+])
+def test_a_controller_result_that_is_no_torque_fails_the_run(value, why):
+    r = tentacle.run(external_default(), controller=Returns(value), progress=False)
+    assert str(r.status) == "controller_failed"
+    assert r.message == f"controller 'Returns' failed at t = 0.02 s: {why}"
+
+
+def test_numpy_scalars_are_torques():
+    r = tentacle.run(external_default(0.05), controller=Returns(np.float32(0.25), at=1), progress=False)
+    assert r.finished and r["tau_theta"][-1] == 0.25
+
+
+def test_a_3d_arm_needs_two_torques(source_dir):
+    spec = tentacle.Scenario.load(source_dir / "scenarios" / "paper" / "problem_b_coil.yaml")
+    spec.set("output.snapshots", []).set("phases[0].duration", 0.05).set("controller.kind", "external")
+    spec.set("controller.timing", "sampled").set("controller.rate_hz", 100)
+    r = tentacle.run(spec, controller=Returns(1.0, at=1), progress=False)
+    assert r.message == ("controller 'Returns' failed at t = 0 s: returned a number, expected a sequence of 2 "
+                         "torques (theta, q) for a 3-D arm")
+    r = tentacle.run(spec, controller=Returns([0.1, 0.2, 0.3], at=1), progress=False)
+    assert r.message == "controller 'Returns' failed at t = 0 s: returned shape (3,), expected shape (2,) (N m)"
+    r = tentacle.run(spec, controller=Returns((0.1, -0.2), at=1), progress=False)
+    assert r.finished and r["tau_theta"][-1] == 0.1 and r["tau_q"][-1] == -0.2
+
+
+class CountsResets(tentacle.Controller):
+    def __init__(self):
+        self.resets = 0
+
+    def compute(self, t, r):
+        return 0.0
+
+    def reset(self):
+        self.resets += 1
+
+
+def test_reset_calls_each_controller_once(source_dir):
+    spec = tentacle.Scenario.default().set("output.snapshots", []).set("controller.kind", "external") \
+        .set("controller.timing", "sampled").set("controller.rate_hz", 100)
+    spec.set("phases", [{"name": "a", "duration": 0.05}, {"name": "b", "duration": 0.05}])
+    c = CountsResets()
+    model = tentacle.compile(spec)
+    data = model.make_data(controller=c)  # one controller for both external phases
+    data.reset()
+    assert c.resets == 1
+
+
+def test_rollout_with_python_controllers_equals_stepping(source_dir):
+    spec = chain_pid_spec(source_dir, 0.3)
+    model = tentacle.compile(spec)
+    datas = [model.make_data(controller=PID(t)) for t in (0.5, 1.0, 1.5)]
+    refs = [model.make_data(controller=PID(t)) for t in (0.5, 1.0, 1.5)]
+    tentacle.rollout(model, datas, nstep=200, threads=2)
+    for d, r in zip(datas, refs):
+        tentacle.step(model, r, nstep=200)
+        np.testing.assert_array_equal(d.get_state(), r.get_state())

@@ -132,3 +132,55 @@ def test_chain_views(source_dir):
     tentacle.step(model, data, nstep=20)
     assert data.readings.film_kappa.shape == (model.n_films,) == (2,)
     np.testing.assert_array_equal(data.readings.film_kappa, [data.values()["film0_kappa"], data.values()["film1_kappa"]])
+
+
+def test_set_state_from_a_list_says_expected_vs_got():
+    model = tentacle.compile(short())
+    data = model.make_data()
+    with pytest.raises(ValueError, match=rf"set_state: expected shape \({model.state_size},\), got \(3,\)"):
+        data.set_state([1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"got \(2, 2\)"):
+        data.set_state([[1.0, 2.0], [3.0, 4.0]])
+
+
+def test_one_data_steps_on_one_thread_at_a_time():
+    import threading
+    import time
+    spec = tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 1001.0) \
+        .set("output.sample_every", 0.1)
+    model = tentacle.compile(spec)
+    data = model.make_data()
+    worker = threading.Thread(target=lambda: tentacle.step(model, data, nstep=1_000_000))
+    worker.start()
+    time.sleep(0.1)  # the worker steps for about a second, the GIL released
+    with pytest.raises(RuntimeError, match="data: in use by another step or rollout"):
+        tentacle.step(model, data)
+    worker.join()
+    assert data.step == 1_000_000
+    with pytest.raises(ValueError, match=r"datas\[0\] and datas\[1\] are the same Data"):
+        tentacle.rollout(model, [data, data], nstep=1)
+
+
+def test_ctrl_c_stops_step_and_rollout(tmp_path):
+    import subprocess
+    import sys
+    import textwrap
+    script = textwrap.dedent("""
+        import os, signal, threading, tentacle
+        spec = tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 1000.0)
+        model = tentacle.compile(spec)
+        for what in ("step", "rollout"):
+            datas = [model.make_data() for _ in range(2)]
+            threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+            try:
+                if what == "step":
+                    tentacle.step(model, datas[0], nstep=10**8)
+                else:
+                    tentacle.rollout(model, datas, nstep=10**8, threads=2)
+                print(what, "ran to the end")
+            except KeyboardInterrupt:
+                print(what, "interrupted", datas[0].step < 10**6)
+        """)
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split("\n")[:2] == ["step interrupted True", "rollout interrupted True"]

@@ -164,3 +164,12 @@ def test_an_earlier_run_is_refused_unless_force(tmp_path):
     assert (tmp_path / "o" / "timeseries.csv").read_bytes() == before  # untouched
     r = tentacle.run(spec.copy().set("plant.theta.EI", 0.2), out=tmp_path / "o", progress=False, force=True)
     assert r.finished and (tmp_path / "o" / "timeseries.csv").read_bytes() != before
+
+
+def test_an_observer_error_keeps_its_type_and_carries_the_result(tmp_path):
+    spec = tentacle.Scenario.default().set("phases[0].duration", 0.5).set("output.snapshots", [])
+    with pytest.raises(FileNotFoundError) as e:
+        tentacle.run(spec, out=tmp_path / "o", observers=[StopAt(0.1, FileNotFoundError(2, "gone", "x.csv"))],
+                     progress=False)
+    assert e.value.errno == 2 and e.value.filename == "x.csv"
+    assert str(e.value.result.status) == "interrupted" and 0.1 <= e.value.result.t_end < 0.15
