@@ -239,19 +239,19 @@ Made by tentacle.compile(spec); make_data() gives a Data to step. Attributes (al
   phases        list of dicts: name, t_start, t_end [s], first_step, n_steps, controller, locked
   spec_yaml     the resolved scenario the model was compiled from (resolved.yaml)
 )doc")
-      .def_property_readonly("plant", [](const ModelHandle& h) { return h.model->is_chain ? "chain" : "distributed"; })
-      .def_property_readonly("dimension", [](const ModelHandle& h) { return h.model->spec.plant.dimension; })
-      .def_property_readonly("n_channels", [](const ModelHandle& h) { return h.model->plant.n_channels; })
-      .def_property_readonly("n_nodes", [](const ModelHandle& h) { return h.model->plant.n_nodes; })
+      .def_property_readonly("plant", [](const ModelHandle& h) { return h.model->is_chain ? "chain" : "distributed"; }, "\"distributed\" (the PDE (3.1)) or \"chain\" (the vertebra chain)")
+      .def_property_readonly("dimension", [](const ModelHandle& h) { return h.model->spec.plant.dimension; }, "2 (planar, theta only) or 3 (theta and q)")
+      .def_property_readonly("n_channels", [](const ModelHandle& h) { return h.model->plant.n_channels; }, "torque channels: 1 (2-D, theta) or 2 (3-D, theta and q)")
+      .def_property_readonly("n_nodes", [](const ModelHandle& h) { return h.model->plant.n_nodes; }, "grid nodes of the distributed model (on a chain run, of the controllers' design model)")
       .def_property_readonly("n_samples",
-                             [](const ModelHandle& h) { return h.model->is_chain ? h.model->chain.n_links : h.model->plant.n_nodes; })
-      .def_property_readonly("n_sensors", [](const ModelHandle& h) { return h.model->n_sensors; })
-      .def_property_readonly("n_films", [](const ModelHandle& h) { return h.model->n_films; })
-      .def_property_readonly("dt", [](const ModelHandle& h) { return h.model->spec.integrator.dt; })
-      .def_property_readonly("total_steps", [](const ModelHandle& h) { return h.model->total_steps; })
-      .def_property_readonly("t_end", [](const ModelHandle& h) { return h.model->t_end; })
-      .def_property_readonly("state_size", [](const ModelHandle& h) { return state_size(*h.model); })
-      .def_property_readonly("spec_yaml", [](const ModelHandle& h) { return to_yaml(h.model->spec); })
+                             [](const ModelHandle& h) { return h.model->is_chain ? h.model->chain.n_links : h.model->plant.n_nodes; }, "angle samples the sensors read: n_nodes, or the chain's vertebrae")
+      .def_property_readonly("n_sensors", [](const ModelHandle& h) { return h.model->n_sensors; }, "angle network sensors (0 when disabled)")
+      .def_property_readonly("n_films", [](const ModelHandle& h) { return h.model->n_films; }, "thick-film curvature sensors (the chain: one per segment; else 0)")
+      .def_property_readonly("dt", [](const ModelHandle& h) { return h.model->spec.integrator.dt; }, "integrator step, s")
+      .def_property_readonly("total_steps", [](const ModelHandle& h) { return h.model->total_steps; }, "integrator steps of the whole run")
+      .def_property_readonly("t_end", [](const ModelHandle& h) { return h.model->t_end; }, "end time of the last phase, s")
+      .def_property_readonly("state_size", [](const ModelHandle& h) { return state_size(*h.model); }, "length of Data.get_state()")
+      .def_property_readonly("spec_yaml", [](const ModelHandle& h) { return to_yaml(h.model->spec); }, "the resolved scenario the model was compiled from (resolved.yaml)")
       .def_property_readonly("phases",
                              [](const ModelHandle& h) {
                                py::list l;
@@ -267,7 +267,7 @@ Made by tentacle.compile(spec); make_data() gives a Data to step. Attributes (al
                                  l.append(d);
                                }
                                return l;
-                             })
+                             }, "per phase: name, t_start and t_end (s), first_step, n_steps, controller kind, locked segments")
       .def("make_data", &new_data, py::arg("controller") = py::none(), R"doc(A fresh Data at t = 0.
 
 controller: None, a tentacle.Controller used by every phase with controller.kind = external, a list with one
@@ -313,17 +313,17 @@ Computed when read (a new array each time):
   values()            dict: the timeseries.csv columns at the current state (docs/outputs.md)
 Scalars: t (s), step (steps taken), phase (index), status (tentacle.Status), message, t_fail (s), warnings.
 Writes go through set_state().)doc")
-      .def_property_readonly("t", [](const DataHandle& h) { return h.data.t; })
-      .def_property_readonly("step", [](const DataHandle& h) { return h.data.step; })
-      .def_property_readonly("phase", [](const DataHandle& h) { return h.data.phase; })
+      .def_property_readonly("t", [](const DataHandle& h) { return h.data.t; }, "time of the data, s")
+      .def_property_readonly("step", [](const DataHandle& h) { return h.data.step; }, "integrator steps taken")
+      .def_property_readonly("phase", [](const DataHandle& h) { return h.data.phase; }, "index of the current phase")
       .def_property_readonly("phase_name",
                              [](const DataHandle& h) {
                                return h.data.phase >= 0 ? h.model->phases[static_cast<std::size_t>(h.data.phase)].spec.name
                                                         : std::string();
-                             })
-      .def_property_readonly("status", [](const DataHandle& h) { return h.data.status; })
-      .def_property_readonly("message", [](const DataHandle& h) { return h.data.message; })
-      .def_property_readonly("t_fail", [](const DataHandle& h) { return h.data.t_fail; })
+                             }, "name of the current phase")
+      .def_property_readonly("status", [](const DataHandle& h) { return h.data.status; }, "tentacle.Status of the run (running until it ends or fails)")
+      .def_property_readonly("message", [](const DataHandle& h) { return h.data.message; }, "why the run stopped (a failure), else empty")
+      .def_property_readonly("t_fail", [](const DataHandle& h) { return h.data.t_fail; }, "time of the failure, s")
       .def_property_readonly("warnings",
                              [](const DataHandle& h) {
                                py::list l;
@@ -332,57 +332,57 @@ Writes go through set_state().)doc")
                                  if (w.count > 0) l.append(warning_message(static_cast<WarningKind>(k), w));
                                }
                                return l;
-                             })
+                             }, "runtime warnings so far (sim/warnings.hpp), as messages")
       .def_property_readonly(
-          "theta", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_angles(model_of(h), h.data, 0), self); })
+          "theta", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_angles(model_of(h), h.data, 0), self); }, "(n_samples,) rad, read-only live view: the theta angles the sensors read (node angles of (2.1), or vertebra angles)")
       .def_property_readonly(
-          "q", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_angles(model_of(h), h.data, 1), self); })
+          "q", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_angles(model_of(h), h.data, 1), self); }, "(n_samples,) rad, read-only live view: the q angles (pi/2 on a 2-D arm)")
       .def_property_readonly(
-          "theta_rate", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_rates(model_of(h), h.data, 0), self); })
+          "theta_rate", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_rates(model_of(h), h.data, 0), self); }, "(n_samples,) rad/s, read-only live view: d theta / dt")
       .def_property_readonly(
-          "q_rate", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_rates(model_of(h), h.data, 1), self); })
+          "q_rate", [](py::object self) { auto& h = self.cast<DataHandle&>(); return readonly_view(sample_rates(model_of(h), h.data, 1), self); }, "(n_samples,) rad/s, read-only live view: d q / dt")
       .def_property_readonly("tau_cmd",
                              [](py::object self) {
                                auto& h = self.cast<DataHandle&>();
                                return readonly_view(h.data.tau_cmd.data(), 2, self);
-                             })
+                             }, "(2,) N m, read-only live view: the sampled controller's held command (theta, q)")
       .def_property_readonly("readings",
                              [](py::object self) {
                                auto& h = self.cast<DataHandle&>();
                                return readings_view(h.data.readings, h.model->plant.n_channels, self);
-                             })
+                             }, "tentacle.Readings (live views): what the controller sees, after the sampling model")
       .def_property_readonly("exact",
                              [](py::object self) {
                                auto& h = self.cast<DataHandle&>();
                                return readings_view(h.data.exact, h.model->plant.n_channels, self);
-                             })
+                             }, "tentacle.Readings (live views): the ideal readings of the current state")
       .def_property_readonly("joint_q",
                              [](py::object self) -> py::object {
                                auto& h = self.cast<DataHandle&>();
                                if (!h.model->is_chain) return py::none();
                                return readonly_view(h.data.chain.q, self);
-                             })
+                             }, "chain: (n_dof,) rad, read-only live view of the joint angles; None on the distributed plant")
       .def_property_readonly("joint_v",
                              [](py::object self) -> py::object {
                                auto& h = self.cast<DataHandle&>();
                                if (!h.model->is_chain) return py::none();
                                return readonly_view(h.data.chain.v, self);
-                             })
+                             }, "chain: (n_dof,) rad/s, read-only live view of the joint rates; None on the distributed plant")
       .def_property_readonly("pressure",
                              [](py::object self) -> py::object {
                                auto& h = self.cast<DataHandle&>();
                                if (!h.model->is_chain) return py::none();
                                return readonly_view(h.data.chain.pressure.data(),
                                                     static_cast<py::ssize_t>(h.data.chain.pressure.size()), self);
-                             })
-      .def_property_readonly("positions", [](DataHandle& h) { return shape_columns(h, 3, 3); })
-      .def_property_readonly("curvature", [](DataHandle& h) { return shape_columns(h, 6, 2); })
-      .def_property_readonly("shape", [](DataHandle& h) { return shape_columns(h, 0, 8); })
+                             }, "chain: (n_segments,) Pa, read-only live view of the lock pressures; None on the distributed plant")
+      .def_property_readonly("positions", [](DataHandle& h) { return shape_columns(h, 3, 3); }, "(n_samples, 3) m, a new array: backbone points r(s) of (2.2) in the world frame")
+      .def_property_readonly("curvature", [](DataHandle& h) { return shape_columns(h, 6, 2); }, "(n_samples, 2) rad/m, a new array: omega_s per channel (theta, q)")
+      .def_property_readonly("shape", [](DataHandle& h) { return shape_columns(h, 0, 8); }, "(n_samples, 8), a new array: s, theta, q, x, y, z, kappa_theta, kappa_q (a shapes.csv snapshot)")
       .def_property_readonly("tau",
                              [](const DataHandle& h) {
                                const Channels c = applied_torque(*h.model, h.data);
                                return copy_array(c.data(), h.model->plant.n_channels);
-                             })
+                             }, "(n_channels,) N m, a new array: the torque applied at the arm's end now (chain: what the tendons deliver)")
       .def("values",
            [](DataHandle& h) {
              if (!h.shape) h.shape = std::make_unique<ShapeCache>(*h.model);
@@ -463,7 +463,7 @@ currents (2, A). Size model.state_size.)doc")
         auto mh = std::make_shared<ModelHandle>();
         mh->model = h.model;
         return mh;
-      })
+      }, "the tentacle.Model this data was made by")
       .def("__repr__", [](const DataHandle& h) {
         return "<tentacle.Data t=" + format_number(h.data.t) + " s, step " + std::to_string(h.data.step) + ", " +
                to_string(h.data.status) + ">";

@@ -66,13 +66,13 @@ Attributes:
   film_kappa       array (n_films,), rad/m: the chain's thick-film sensors, calibrated curvature per segment
   film_kappa_rate  array (n_films,), rad/(m s): their filtered backward-difference rates
 )doc")
-      .def_property_readonly("t", [](const ReadingsView& v) { return v.r->t; })
-      .def_readonly("y", &ReadingsView::y)
-      .def_readonly("y_rate", &ReadingsView::y_rate)
-      .def_readonly("kappa_m", &ReadingsView::kappa_m)
-      .def_readonly("kappa_m_rate", &ReadingsView::kappa_m_rate)
-      .def_readonly("film_kappa", &ReadingsView::film_kappa)
-      .def_readonly("film_kappa_rate", &ReadingsView::film_kappa_rate)
+      .def_property_readonly("t", [](const ReadingsView& v) { return v.r->t; }, "time of the reading, s")
+      .def_readonly("y", &ReadingsView::y, "tuple of n_channels arrays (n_sensors,), rad m: the angle network's readings (4.1)")
+      .def_readonly("y_rate", &ReadingsView::y_rate, "tuple of n_channels arrays (n_sensors,), rad m/s")
+      .def_readonly("kappa_m", &ReadingsView::kappa_m, "(n_channels,) rad/m: the tip curvature sensor (4.4)")
+      .def_readonly("kappa_m_rate", &ReadingsView::kappa_m_rate, "(n_channels,) rad/(m s)")
+      .def_readonly("film_kappa", &ReadingsView::film_kappa, "(n_films,) rad/m: the chain's thick-film sensors")
+      .def_readonly("film_kappa_rate", &ReadingsView::film_kappa_rate, "(n_films,) rad/(m s): their filtered backward-difference rates")
       .def("__repr__", [](const ReadingsView& v) {
         return "<tentacle.Readings t=" + format_number(v.r->t) + " s, " + std::to_string(v.r->y[0].size()) +
                " angle sensors, " + std::to_string(v.r->film_kappa.size()) + " films>";
