@@ -352,7 +352,19 @@ void bind_run(py::module_& m) {
         std::vector<Outcome> res(n);
         std::vector<std::exception_ptr> errors(n);
         std::vector<py::object> ctrl(n);
-        for (std::size_t i = 0; i < n; ++i) ctrl[i] = controllers.empty() ? py::none() : py::object(controllers[i]);
+        for (std::size_t i = 0; i < n; ++i) {
+          ctrl[i] = controllers.empty() ? py::none() : py::object(controllers[i]);
+          // every spec's controllers match its phases before any run starts
+          std::vector<const PhaseSpec*> phases;
+          for (const PhaseSpec& p : specs[i].phases) phases.push_back(&p);
+          try {
+            (void)controllers_for(phases, specs[i].plant.dimension == 3 ? 2 : 1, ctrl[i]);
+          } catch (const py::type_error& e) {
+            throw py::type_error("specs[" + std::to_string(i) + "]: " + e.what());
+          } catch (const py::value_error& e) {
+            throw py::value_error("specs[" + std::to_string(i) + "]: " + e.what());
+          }
+        }
         const py::list no_observers;
         std::atomic<std::size_t> next{0};
         std::size_t done = 0;  // guarded by mu

@@ -41,16 +41,22 @@ ExternalControllers raw(const std::vector<std::shared_ptr<PyController>>& c) {
 }
 
 std::vector<std::shared_ptr<PyController>> controllers_for(const Model& m, const py::object& controller) {
-  const std::size_t n = m.phases.size();
+  std::vector<const PhaseSpec*> phases;
+  for (const PhaseModel& p : m.phases) phases.push_back(&p.spec);
+  return controllers_for(phases, m.plant.n_channels, controller);
+}
+
+std::vector<std::shared_ptr<PyController>> controllers_for(const std::vector<const PhaseSpec*>& phase_specs, int nc,
+                                                           const py::object& controller) {
+  const std::size_t n = phase_specs.size();
   std::vector<bool> ext(n);
   bool any = false;
-  for (std::size_t p = 0; p < n; ++p) any |= (ext[p] = m.phases[p].spec.controller.kind == ControllerKind::kExternal);
+  for (std::size_t p = 0; p < n; ++p) any |= (ext[p] = phase_specs[p]->controller.kind == ControllerKind::kExternal);
   std::vector<std::shared_ptr<PyController>> out;
-  const int nc = m.plant.n_channels;
   auto phase_list = [&] {
     std::string s;
     for (std::size_t p = 0; p < n; ++p)
-      if (ext[p]) s += (s.empty() ? "'" : ", '") + m.phases[p].spec.name + "'";
+      if (ext[p]) s += (s.empty() ? "'" : ", '") + phase_specs[p]->name + "'";
     return s;
   };
   if (controller.is_none()) {
@@ -65,7 +71,7 @@ std::vector<std::shared_ptr<PyController>> controllers_for(const Model& m, const
     for (auto item : d) {
       const std::string name = py::str(item.first);
       std::size_t p = 0;
-      while (p < n && m.phases[p].spec.name != name) ++p;
+      while (p < n && phase_specs[p]->name != name) ++p;
       if (p == n) throw py::value_error("controller: no phase is named '" + name + "'");
       if (!ext[p])
         throw py::value_error("controller: phase '" + name +
@@ -80,7 +86,7 @@ std::vector<std::shared_ptr<PyController>> controllers_for(const Model& m, const
     for (std::size_t p = 0; p < n; ++p) {
       if (s[p].is_none()) continue;
       if (!ext[p])
-        throw py::value_error("controller[" + std::to_string(p) + "]: phase '" + m.phases[p].spec.name +
+        throw py::value_error("controller[" + std::to_string(p) + "]: phase '" + phase_specs[p]->name +
                               "' has a built-in controller: expected None (or controller.kind = external)");
       out[p] = std::make_shared<PyController>(py::reinterpret_borrow<py::object>(s[p]), nc);
     }
@@ -94,7 +100,7 @@ std::vector<std::shared_ptr<PyController>> controllers_for(const Model& m, const
   }
   for (std::size_t p = 0; p < n; ++p)
     if (ext[p] && !out[p])
-      throw py::value_error("controller: phase '" + m.phases[p].spec.name +
+      throw py::value_error("controller: phase '" + phase_specs[p]->name +
                             "' has controller.kind = external: expected a tentacle.Controller for it, got none");
   return out;
 }

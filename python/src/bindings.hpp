@@ -51,6 +51,9 @@ struct DataHandle {
 /// The controllers argument (None, one controller for every external phase, a list per phase, or a dict by phase
 /// name) as one adapter per phase; raises ValueError/TypeError with expected vs got.
 std::vector<std::shared_ptr<PyController>> controllers_for(const Model& m, const py::object& controller);
+/// The same on a scenario's phases (before compiling: run_many checks every spec first); n_channels 1 or 2.
+std::vector<std::shared_ptr<PyController>> controllers_for(const std::vector<const PhaseSpec*>& phases, int n_channels,
+                                                           const py::object& controller);
 ExternalControllers raw(const std::vector<std::shared_ptr<PyController>>& c);
 
 /// Raises tentacle.ScenarioError (python/tentacle/_errors.py) carrying `d`'s problems.

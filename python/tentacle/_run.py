@@ -146,8 +146,8 @@ def run_many(specs: Sequence[ScenarioLike], threads: int = 0, *, out: Optional[S
     """Runs independent scenarios on ``threads`` threads (0: one per core) with the GIL released; returns their
     results in the order given. ``out``: one run directory per spec (or None: in memory). ``controllers``: one
     entry per spec (each as run()'s ``controller``; a Python controller holds the GIL while it computes, so
-    such runs do not run in parallel). Every spec is validated before any runs (ScenarioError names
-    ``specs[i]``). Each run is deterministic: the results do not depend on ``threads``."""
+    such runs do not run in parallel). Every spec is validated, and its controllers matched to its phases,
+    before any runs (the error names ``specs[i]``). Each run is deterministic: the results do not depend on ``threads``."""
     scen = [_scenario(s) for s in specs]
     outs = [os.fspath(o) for o in out] if out is not None else []
     raws = _core.run_many([s._spec for s in scen], threads, outs, force, list(controllers) if controllers else [])

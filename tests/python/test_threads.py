@@ -77,3 +77,12 @@ def test_rollout_equals_stepping_one_by_one_and_is_faster():
         tentacle.rollout(model, batch, nstep=2400, threads=2)
         t2 = min(t2, time.perf_counter() - t0)
     assert t1 / t2 > 1.3, (t1, t2)
+
+
+def test_run_many_checks_every_controller_before_running(tmp_path):
+    good = tentacle.Scenario.default().set("phases[0].duration", 0.05).set("output.snapshots", [])
+    external = good.copy().set("controller.kind", "external").set("controller.timing", "sampled") \
+        .set("controller.rate_hz", 100)
+    with pytest.raises(ValueError, match=r"specs\[1\]: controller: the phases 'sequence1' have controller.kind = external"):
+        tentacle.run_many([good, external], out=[tmp_path / "a", tmp_path / "b"])
+    assert not (tmp_path / "a").exists()  # nothing ran
