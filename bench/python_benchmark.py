@@ -4,9 +4,10 @@
   step overhead   tentacle.step(model, data) called once per step from Python, against the same steps taken
                   inside C++ (tentacle.step(model, data, nstep=K): one call, the loop in C++), N = 96 nodes;
                   overhead per call = the difference per step (goal <= 1 us)
-  run vs CLI      tentacle.run(spec, out=DIR) against `tentacle run --out DIR --quiet` as a child process, on
-                  Sequence 1 (the default, 4 s); both write the same run directory (goal: within 5 %). The CLI's
-                  time includes its process start; the Python side's the call only (the interpreter is up)
+  run vs CLI      tentacle.run(spec, out=DIR) against `tentacle run --out DIR --quiet` on Sequence 1 (the default,
+                  4 s); both write the same run directory (goal: within 5 %). Two CLI figures: the whole process
+                  (exec, YAML, validation too) and the same work as the Python call inside it (its summary.json
+                  wall_seconds: compile, run, files)
   controller      the film law (4.5) at 1 kHz on the vertebra chain (the experiment's Step 1), written in Python
                   (controller.kind external) against the built-in law: the difference per call is the cost
                   of a call
@@ -18,6 +19,7 @@ numbers on a loaded machine are not meaningful.
     PYTHONPATH=build/python /usr/bin/python3 bench/python_benchmark.py [--repeat 15] [--cli build/tentacle]
 """
 import argparse
+import json
 import os
 import shutil
 import statistics
@@ -80,13 +82,19 @@ def main():
         def py_run():
             tentacle.run(spec, out=os.path.join(tmp, "py"), progress=False, force=True)
 
+        cli_inside = []
+
         def cli_run():
             subprocess.run([args.cli, "run", "--out", os.path.join(tmp, "cli"), "--quiet", "--force"], check=True)
+            with open(os.path.join(tmp, "cli", "summary.json")) as f:
+                cli_inside.append(json.load(f)["wall_seconds"])  # the CLI's own compile + run + files
 
         t_run, t_cli = median_time(py_run, args.repeat), median_time(cli_run, args.repeat)
+        t_in = statistics.median(cli_inside)
         t_mem = median_time(lambda: tentacle.run(spec, progress=False), args.repeat)
-        print(f"Sequence 1 into a run directory: tentacle.run {t_run * 1e3:.1f} ms, tentacle run (process) "
-              f"{t_cli * 1e3:.1f} ms: ratio {t_run / t_cli:.3f} (goal <= 1.05); in memory {t_mem * 1e3:.1f} ms")
+        print(f"Sequence 1 into a run directory: tentacle.run {t_run * 1e3:.1f} ms; tentacle run: {t_cli * 1e3:.1f} ms "
+              f"as a process, {t_in * 1e3:.1f} ms inside it (its summary.json wall_seconds: compile, run, files; not the final publish): "
+              f"ratio {t_run / t_in:.3f} to the same work in the CLI (goal <= 1.05); in memory {t_mem * 1e3:.1f} ms")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
