@@ -424,7 +424,10 @@ currents (2, A). Size model.state_size.)doc")
              }
              if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != state_size(*h.model)) {
                std::string got = "(";
-               for (py::ssize_t i = 0; i < a.ndim(); ++i) got += (i ? ", " : "") + std::to_string(a.shape(i));
+               for (py::ssize_t i = 0; i < a.ndim(); ++i) {
+                 if (i > 0) got += ", ";
+                 got += std::to_string(a.shape(i));
+               }
                throw py::value_error("set_state: expected shape (" + std::to_string(state_size(*h.model)) +
                                      ",), got " + got + (a.ndim() == 1 ? ",)" : ")"));
              }
