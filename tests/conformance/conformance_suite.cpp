@@ -12,7 +12,11 @@
 //   Deterministic             two runs give bit-identical state, torque and readings
 //   SensorsReadTheFreeInterval  the law's sensor functionals put no weight inside a locked segment
 //
-// Cases that validation must reject skip every check but EndsAsDocumented (there is no run to check).
+// Each check is instantiated over the cases it applies to, so none skips: EndsAsDocumented over every case
+// (Conformance), the checks of a run over the cases validation accepts (RunnableConformance),
+// ImexMatchesConvergedRk4 over the distributed ones among them (the chain has one integrator, its implicit
+// midpoint: no RK4 to compare with), SensorsReadTheFreeInterval over the distributed closed-loop cases with a
+// locked segment (the chain's locks are friction brakes whose vertebrae still move and are read).
 #include <gtest/gtest.h>
 
 #include <type_traits>
@@ -24,15 +28,21 @@
 namespace tentacle::conformance {
 namespace {
 
-class Conformance : public ::testing::TestWithParam<Case> {
- protected:
-  /// False when the documented outcome is a rejection (checked by EndsAsDocumented): nothing to run.
-  bool runnable() const { return !expectation(GetParam()).rejected; }
-};
+class Conformance : public ::testing::TestWithParam<Case> {};
+class RunnableConformance : public Conformance {};
+class DistributedConformance : public Conformance {};
+class LockedSensingConformance : public Conformance {};
 
-#define SKIP_IF_REJECTED()                                                                          \
-  if (!runnable()) GTEST_SKIP() << "validation rejects this case (EndsAsDocumented checks the message): " \
-                                << expectation(GetParam()).why
+// the cases validation accepts (the others' documented outcome is the rejection EndsAsDocumented checks)
+bool runnable(const Case& c) { return !expectation(c).rejected; }
+
+template <class Keep>
+std::vector<Case> cases_where(Keep keep) {
+  std::vector<Case> out;
+  for (const Case& c : all_cases())
+    if (keep(c)) out.push_back(c);
+  return out;
+}
 
 // ---------------------------------------------------------------------------------------------------------------
 TEST_P(Conformance, EndsAsDocumented) {
@@ -69,11 +79,8 @@ TEST_P(Conformance, EndsAsDocumented) {
 // the law reads puts no weight on a node strictly inside a locked segment (those of a proximal prefix do not move;
 // those of a distal suffix move rigidly with s_b, and a weight there feeds the suffix back through the tip).
 // Distributed plant (the chain's locks are friction brakes: its locked vertebrae still move and are read).
-TEST_P(Conformance, SensorsReadTheFreeInterval) {
-  SKIP_IF_REJECTED();
+TEST_P(LockedSensingConformance, SensorsReadTheFreeInterval) {
   const Case c = GetParam();
-  if (c.chain() || c.open_loop() || c.lock == Lock::kNone)
-    GTEST_SKIP() << "no locked segment under a distributed law in this case";
   const Model m = compile(case_spec(c));
   const PhaseModel& ph = m.phases[0];
   const PlantLayout& lay = m.plant.layouts[ph.layout];
@@ -153,8 +160,7 @@ EnergyRun energy_run(const Case& c, double dt, bool damped) {
   return out;
 }
 
-TEST_P(Conformance, EnergyOrDecay) {
-  SKIP_IF_REJECTED();
+TEST_P(RunnableConformance, EnergyOrDecay) {
   const Case c = GetParam();
   if (c.open_loop()) {
     // step sizes in the asymptotic range of each scheme and above RK4's roundoff floor (its drift is ~1e-13 J at
@@ -242,8 +248,7 @@ double law_on(const Model& m, const Data& d, const Readings& r, int ch) {
   return g.tau_d[ch] + g.K1[ch] * (g.kappa_d[ch] - r.kappa_m[ch]) - g.K2[ch] * r.kappa_m_rate[ch];
 }
 
-TEST_P(Conformance, RecordedTorqueIsApplied) {
-  SKIP_IF_REJECTED();
+TEST_P(RunnableConformance, RecordedTorqueIsApplied) {
   const Case c = GetParam();
   CaseRun r(case_spec(c));
   const Model& m = r.model;
@@ -385,10 +390,8 @@ Eigen::VectorXd state_at(const Case& c, IntegratorScheme scheme, double dt, doub
   return angles(r.model, r.data);
 }
 
-TEST_P(Conformance, ImexMatchesConvergedRk4) {
-  SKIP_IF_REJECTED();
+TEST_P(DistributedConformance, ImexMatchesConvergedRk4) {
   const Case c = GetParam();
-  if (c.chain()) GTEST_SKIP() << "the chain has one integrator (its implicit midpoint); no RK4 to compare with";
   const ConvergenceSetup cs = convergence_setup(c);
   RunStatus s1, s2, sr;
   const Eigen::VectorXd ref = state_at(c, IntegratorScheme::kRk4, cs.dt_ref, cs.T, &sr);
@@ -425,8 +428,7 @@ bool points_into(const Rows& rows, const Data& owner) {
 }
 
 // A Data moved mid-run (into a std::vector) keeps stepping exactly like an unmoved twin.
-TEST_P(Conformance, DataMoves) {
-  SKIP_IF_REJECTED();
+TEST_P(RunnableConformance, DataMoves) {
   EXPECT_TRUE(std::is_nothrow_move_constructible_v<Data>);
   EXPECT_TRUE(std::is_nothrow_move_assignable_v<Data>);
   const Case c = GetParam();
@@ -468,8 +470,7 @@ TEST(ConformanceHarness, AllocCounterCounts) {  // the zero below can fail: the 
   EXPECT_EQ(n, 2);  // the vector object and its buffer
 }
 
-TEST_P(Conformance, NoAllocationInStep) {
-  SKIP_IF_REJECTED();
+TEST_P(RunnableConformance, NoAllocationInStep) {
   const Case c = GetParam();
   const Model m = compile(case_spec(c));
   Data d = make_data(m);
@@ -493,8 +494,7 @@ TEST_P(Conformance, NoAllocationInStep) {
 // Across a phase change (the same phase twice; the boundary switches layout, designs the controller and
 // declares its law). simulation.hpp documents that only the design of a theorem1/theorem2 phase allocates:
 // every other step, and the boundary of an open-loop phase, must allocate nothing.
-TEST_P(Conformance, PhaseBoundaryAllocations) {
-  SKIP_IF_REJECTED();
+TEST_P(RunnableConformance, PhaseBoundaryAllocations) {
   const Case c = GetParam();
   ScenarioSpec s = case_spec(c);
   s.phases[0].duration = 10 * s.integrator.dt;
@@ -516,8 +516,7 @@ TEST_P(Conformance, PhaseBoundaryAllocations) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-TEST_P(Conformance, Deterministic) {
-  SKIP_IF_REJECTED();
+TEST_P(RunnableConformance, Deterministic) {
   const Case c = GetParam();
   ScenarioSpec s = case_spec(c);
   if (!c.continuous()) {
@@ -543,8 +542,16 @@ TEST_P(Conformance, Deterministic) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Paper, Conformance, ::testing::ValuesIn(all_cases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return case_name(info.param); });
+const auto name_of = [](const ::testing::TestParamInfo<Case>& info) { return case_name(info.param); };
+INSTANTIATE_TEST_SUITE_P(Paper, Conformance, ::testing::ValuesIn(all_cases()), name_of);
+INSTANTIATE_TEST_SUITE_P(Paper, RunnableConformance, ::testing::ValuesIn(cases_where(runnable)), name_of);
+INSTANTIATE_TEST_SUITE_P(Paper, DistributedConformance,
+                         ::testing::ValuesIn(cases_where([](const Case& c) { return runnable(c) && !c.chain(); })),
+                         name_of);
+INSTANTIATE_TEST_SUITE_P(Paper, LockedSensingConformance, ::testing::ValuesIn(cases_where([](const Case& c) {
+                           return runnable(c) && !c.chain() && !c.open_loop() && c.lock != Lock::kNone;
+                         })),
+                         name_of);
 
 }  // namespace
 }  // namespace tentacle::conformance
