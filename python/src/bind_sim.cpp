@@ -8,6 +8,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
+#include <span>
 #include <stdexcept>
 #include <thread>
 
@@ -188,6 +189,18 @@ RunStatus step_n(const Model& m, DataHandle& h, long long nstep) {
   return s;
 }
 
+// A chain-only view property: a read-only view of what `part` selects of the chain's data; None on the
+// distributed plant.
+template <class Part>
+auto chain_view(Part part) {
+  return [part](py::object self) -> py::object {
+    auto& h = self.cast<DataHandle&>();
+    if (!h.model->is_chain) return py::none();
+    const std::span<const double> v = part(h.data.chain);
+    return readonly_view(v.data(), static_cast<py::ssize_t>(v.size()), self);
+  };
+}
+
 py::array copy_array(const double* p, py::ssize_t n) {
   py::array_t<double> a(n);
   std::copy(p, p + n, a.mutable_data());
@@ -362,25 +375,9 @@ Writes go through set_state().)doc")
                                auto& h = self.cast<DataHandle&>();
                                return readings_view(h.data.exact, h.model->plant.n_channels, self);
                              }, "tentacle.Readings (live views): the ideal readings of the current state")
-      .def_property_readonly("joint_q",
-                             [](py::object self) -> py::object {
-                               auto& h = self.cast<DataHandle&>();
-                               if (!h.model->is_chain) return py::none();
-                               return readonly_view(h.data.chain.q, self);
-                             }, "chain: (n_dof,) rad, read-only live view of the joint angles; None on the distributed plant")
-      .def_property_readonly("joint_v",
-                             [](py::object self) -> py::object {
-                               auto& h = self.cast<DataHandle&>();
-                               if (!h.model->is_chain) return py::none();
-                               return readonly_view(h.data.chain.v, self);
-                             }, "chain: (n_dof,) rad/s, read-only live view of the joint rates; None on the distributed plant")
-      .def_property_readonly("pressure",
-                             [](py::object self) -> py::object {
-                               auto& h = self.cast<DataHandle&>();
-                               if (!h.model->is_chain) return py::none();
-                               return readonly_view(h.data.chain.pressure.data(),
-                                                    static_cast<py::ssize_t>(h.data.chain.pressure.size()), self);
-                             }, "chain: (n_segments,) Pa, read-only live view of the lock pressures; None on the distributed plant")
+      .def_property_readonly("joint_q", chain_view([](const ChainData& c) { return std::span<const double>(c.q.data(), c.q.size()); }), "chain: (n_dof,) rad, read-only live view of the joint angles; None on the distributed plant")
+      .def_property_readonly("joint_v", chain_view([](const ChainData& c) { return std::span<const double>(c.v.data(), c.v.size()); }), "chain: (n_dof,) rad/s, read-only live view of the joint rates; None on the distributed plant")
+      .def_property_readonly("pressure", chain_view([](const ChainData& c) { return std::span<const double>(c.pressure); }), "chain: (n_segments,) Pa, read-only live view of the lock pressures; None on the distributed plant")
       .def_property_readonly("positions", [](DataHandle& h) { return shape_columns(h, 3, 3); }, "(n_samples, 3) m, a new array: backbone points r(s) of (2.2) in the world frame")
       .def_property_readonly("curvature", [](DataHandle& h) { return shape_columns(h, 6, 2); }, "(n_samples, 2) rad/m, a new array: omega_s per channel (theta, q)")
       .def_property_readonly("shape", [](DataHandle& h) { return shape_columns(h, 0, 8); }, "(n_samples, 8), a new array: s, theta, q, x, y, z, kappa_theta, kappa_q (a shapes.csv snapshot)")
