@@ -153,19 +153,7 @@ TEST(ControllerFailure, AFailingFirstCommandIsMakeDatasStatusAndRunOnlyStartsAnd
 
 TEST(ControllerFailure, AFailingFirstCommandOfALaterPhaseStopsAtThePhaseStart) {
   // phase b begins at step 21 (t = 10.5 ms), between the 2 ms instants: its first command fails there
-  const char* yaml = R"yaml(name: two_phases
-integrator: {dt: 5.0e-4}
-sensors:
-  angle_network: {positions: [0.0, 0.5, 1.0], width: 0.12012, sampling: {rate_hz: 500}}
-controller: {kind: external, rate_hz: 500}
-phases:
-  - {name: a, duration: 0.0105}
-  - {name: b, duration: 0.0095}
-)yaml";
-  Diagnostics diags;
-  const ScenarioSpec s = parse_scenario(yaml, {}, diags);
-  ASSERT_TRUE(diags.ok()) << diags.to_string();
-  const Model m = compile(s);
+  const Model m = testing::two_phase_off_grid_model();
   Failing a(0), b(1);
   Data d = make_data(m, ExternalControllers{&a, &b});
   testing::run_all(m, d);

@@ -138,19 +138,7 @@ TEST(PhaseController, ControllerAndSensorsSampleAtAlignedInstantsAfterAPhaseChan
   // phase 0 lasts 0.0105 s: not a multiple of the 2 ms period. Sensors sample at t = 0, 2, 4, ... ms (global);
   // the controller commands at the same global instants (plus the phase's first step, 10.5 ms), so every
   // command after the phase change reads a fresh sample: its readings equal the exact ones of that instant.
-  const char* yaml = R"yaml(name: aligned
-integrator: {dt: 5.0e-4}
-sensors:
-  angle_network: {positions: [0.0, 0.5, 1.0], width: 0.12012, sampling: {rate_hz: 500}}
-controller: {kind: external, rate_hz: 500}
-phases:
-  - {name: a, duration: 0.0105}
-  - {name: b, duration: 0.0095}
-)yaml";
-  Diagnostics diags;
-  const ScenarioSpec s = parse_scenario(yaml, {}, diags);
-  ASSERT_TRUE(diags.ok()) << diags.to_string();
-  const Model m = compile(s);
+  const Model m = tentacle::testing::two_phase_off_grid_model();
   Recorder a, b;
   Data d = make_data(m, ExternalControllers{&a, &b});
   run_all(m, d);
