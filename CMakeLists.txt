@@ -59,6 +59,15 @@ target_link_libraries(tentacle_io PUBLIC tentacle_core PRIVATE yaml-cpp fmt::fmt
 target_compile_definitions(tentacle_io PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}")
 tentacle_set_warnings(tentacle_io)
 
+# ---- tentacle::rig: the control runtime, the rig link (UDP), faults, the simulated rig (POSIX) -----------
+file(GLOB TENTACLE_RIG_SOURCES CONFIGURE_DEPENDS src/rig/*.cpp)
+find_package(Threads REQUIRED)
+add_library(tentacle_rig ${TENTACLE_RIG_SOURCES})
+add_library(tentacle::rig ALIAS tentacle_rig)
+set_target_properties(tentacle_rig PROPERTIES EXPORT_NAME rig OUTPUT_NAME tentacle_rig)
+target_link_libraries(tentacle_rig PUBLIC tentacle_io Threads::Threads PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+tentacle_set_warnings(tentacle_rig)
+
 # ---- the CLI ---------------------------------------------------------------------------------
 file(GLOB TENTACLE_CLI_SOURCES CONFIGURE_DEPENDS apps/tentacle/*.cpp)
 # `tentacle plot` from the build tree: the copy of the script beside the built package it imports (python/);
@@ -69,7 +78,7 @@ else()
   set(TENTACLE_PLOT_SCRIPT_BUILD ${CMAKE_CURRENT_SOURCE_DIR}/python/tentacle_plot.py)
 endif()
 add_executable(tentacle ${TENTACLE_CLI_SOURCES})
-target_link_libraries(tentacle PRIVATE tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(tentacle PRIVATE tentacle_rig tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}"
   TENTACLE_PLOT_SCRIPT_BUILD="${TENTACLE_PLOT_SCRIPT_BUILD}"
   TENTACLE_PLOT_SCRIPT_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/tentacle_plot.py")
@@ -94,7 +103,7 @@ endif()
 
 # ---- install rules and package config ----------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS tentacle_core tentacle_io EXPORT tentacleTargets
+install(TARGETS tentacle_core tentacle_io tentacle_rig EXPORT tentacleTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS tentacle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
