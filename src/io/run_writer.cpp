@@ -155,6 +155,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   write_file_checked(dir.staging() / "resolved.yaml", to_yaml(spec), (fs::path(dir.display()) / "resolved.yaml").string());
   // make_data(model) names a phase of kind external that has no controller (InputError, exit 2)
   Data data = opts.external.empty() ? make_data(model) : make_data(model, opts.external);
+  if (opts.command_source != nullptr) attach_command_source(data, opts.command_source, opts.command_period_steps);
   RunDirectoryWriter writer(spec, dir.staging(), wall0, dir.display());
   std::vector<RunObserver*> observers{&writer};
   observers.insert(observers.end(), opts.observers.begin(), opts.observers.end());

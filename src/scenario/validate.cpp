@@ -475,6 +475,26 @@ void check_base_pose_and_loads(Diagnostics& d, const Context& c) {
 }  // namespace
 
 // Locked segments (spec §3.3): valid indices, no repeats, and a proximal run, a distal run or all.
+// the rig runtime's safety rules (RigSpec): counts and thresholds
+void check_rig(Diagnostics& d, const RigSpec& r) {
+  const auto at_least = [&d](const char* key, int v, int lo) {
+    if (v < lo) d.add(std::string("rig.") + key, std::to_string(v), "must be >= " + std::to_string(lo));
+  };
+  at_least("watchdog_periods", r.watchdog_periods, 1);
+  at_least("recovery_periods", r.recovery_periods, 1);
+  at_least("deadline_budget", r.deadline_budget, 0);
+  at_least("stuck_frames", r.stuck_frames, 0);
+  const auto non_negative = [&d](const char* key, double v) {
+    if (std::isfinite(v) && v < 0.0) d.add(std::string("rig.") + key, format_number(v), "must be >= 0 (0 = off)");
+  };
+  non_negative("max_reading_step", r.max_reading_step);
+  non_negative("max_curvature_step", r.max_curvature_step);
+  if (std::isfinite(r.current_limit) && r.current_limit < 0.0)
+    d.add("rig.current_limit", format_number(r.current_limit), "must be >= 0 A (0 = plant.chain.motor.current_limit)");
+  if (std::isfinite(r.lockstep_timeout) && r.lockstep_timeout <= 0.0)
+    d.add("rig.lockstep_timeout", format_number(r.lockstep_timeout), "must be > 0 s");
+}
+
 void check_lock_pattern(Diagnostics& d, const std::string& prefix, const std::vector<int>& locked, int K) {
   bool ok = true;
   for (std::size_t j = 0; j < locked.size(); ++j)
@@ -518,6 +538,7 @@ Diagnostics validate(const ScenarioSpec& spec, const ValidateOptions& options) {
   check_output(d, c);
   check_limits(d, c);
   check_base_pose_and_loads(d, c);
+  check_rig(d, spec.rig);
   return checks::drop_inherited(d);
 }
 

@@ -18,6 +18,50 @@
 
 namespace tentacle {
 
+// The state as the design model's nodes see it: the distributed plant's own angles, or the chain's
+// vertebra angles sampled at the nodes (the vertebra holding each node; the proximal one at a joint).
+std::array<Eigen::VectorXd, 2> design_state(const Model& m, const std::array<Eigen::VectorXd, 2>& samples) {
+  if (!m.is_chain) return samples;
+  std::array<Eigen::VectorXd, 2> w = initial_shape(m.plant);  // a planar arm's unused channel: the design model's
+  for (int ch = 0; ch < m.plant.n_channels; ++ch)
+    for (int i = 0; i < m.plant.n_nodes; ++i) w[ch](i) = point_weights(m.basis, m.plant.s(i)).dot(samples[ch]);
+  return w;
+}
+
+// The Theorem 2 sensor as a functional of the design model's nodes: the tip sensor (L_s chord at the tip), or the
+// thick film of segment k, (theta(upper vertebra) - theta(lower vertebra)) / L_s with the vertebra angles read at
+// their centres.
+Eigen::VectorXd design_reading(const Model& m, const ControllerSpec& c) {
+  BackboneBasis nodes;
+  nodes.s = m.plant.s;
+  const double l = m.spec.plant.length;
+  if (c.film_segment == 0 || !m.is_chain) {
+    const double Ls = m.spec.sensors.tip_curvature.length > 0 ? m.spec.sensors.tip_curvature.length
+                                                              : l / m.spec.plant.vertebrae;
+    return compile_tip_curvature(Ls, nodes, l).P;
+  }
+  const int k = c.film_segment - 1;
+  const auto centre = [&](int i) { return 0.5 * (m.chain.s_start[i] + m.chain.s_end[i]); };
+  return (point_weights(nodes, centre(m.chain.film_upper[k])) - point_weights(nodes, centre(m.chain.film_lower[k]))) /
+         m.chain.film_length;
+}
+
+bool design_phase(const Model& m, int p, const std::array<Eigen::VectorXd, 2>& samples, PhaseController& pc) {
+  const PhaseModel& ph = m.phases[static_cast<std::size_t>(p)];
+  const ControllerSpec& c = ph.spec.controller;
+  if (c.kind == ControllerKind::kExternal)
+    throw std::invalid_argument("design_phase: expected a designed kind (theorem1, theorem2 or none), got external "
+                                "for phase " + std::to_string(p) + " ('" + ph.spec.name + "')");
+  const double period = ph.control_period_steps * m.spec.integrator.dt;
+  if (c.kind == ControllerKind::kNone)  // open loop: nothing to design (and no allocation)
+    return pc.design(c, m.plant, ph.layout, ph.design_network, samples, nullptr, period);
+  const std::array<Eigen::VectorXd, 2> w_now = design_state(m, samples);
+  Eigen::VectorXd reading;
+  if (c.kind == ControllerKind::kTheorem2) reading = design_reading(m, c);
+  return pc.design(c, m.plant, ph.layout, ph.design_network, w_now,
+                   c.kind == ControllerKind::kTheorem2 ? &reading : nullptr, period);
+}
+
 SparseRow make_sparse_row(const Eigen::VectorXd& dense) {
   SparseRow r;
   int lo = -1, hi = -1;
@@ -194,34 +238,6 @@ std::string diverged_message(const Model& m, double t) {
          format_number(t) + " s";
 }
 
-// The state as the design model's nodes see it: the distributed plant's own angles, or the chain's
-// vertebra angles sampled at the nodes (the vertebra holding each node; the proximal one at a joint).
-std::array<Eigen::VectorXd, 2> design_state(const Model& m, const Data& d) {
-  if (!m.is_chain) return d.plant.w;
-  std::array<Eigen::VectorXd, 2> w = d.plant.w;
-  for (int ch = 0; ch < m.plant.n_channels; ++ch)
-    for (int i = 0; i < m.plant.n_nodes; ++i) w[ch](i) = point_weights(m.basis, m.plant.s(i)).dot(d.chain_w[ch]);
-  return w;
-}
-
-// The Theorem 2 sensor as a functional of the design model's nodes: the tip sensor (L_s chord at the tip), or the
-// thick film of segment k, (theta(upper vertebra) - theta(lower vertebra)) / L_s with the vertebra angles read at
-// their centres.
-Eigen::VectorXd design_reading(const Model& m, const ControllerSpec& c) {
-  BackboneBasis nodes;
-  nodes.s = m.plant.s;
-  const double l = m.spec.plant.length;
-  if (c.film_segment == 0 || !m.is_chain) {
-    const double Ls = m.spec.sensors.tip_curvature.length > 0 ? m.spec.sensors.tip_curvature.length
-                                                              : l / m.spec.plant.vertebrae;
-    return compile_tip_curvature(Ls, nodes, l).P;
-  }
-  const int k = c.film_segment - 1;
-  const auto centre = [&](int i) { return 0.5 * (m.chain.s_start[i] + m.chain.s_end[i]); };
-  return (point_weights(nodes, centre(m.chain.film_upper[k])) - point_weights(nodes, centre(m.chain.film_lower[k]))) /
-         m.chain.film_length;
-}
-
 // max |eigenvalue| of J. First an Arnoldi factorisation (m = 64 steps, reorthogonalised, fixed start vector):
 // O(n^2 m). If its outermost Ritz value lies outside the unit circle and has converged (residual below 1e-9 of
 // it), it is returned: an unstable loop's isolated eigenvalue converges at once. Otherwise (a stable loop: many
@@ -360,8 +376,9 @@ void begin_phase(const Model& m, Data& d, int p) {
   const ControllerSpec& c = ph.spec.controller;
   design.kind = c.kind;
   const double period = ph.control_period_steps * m.spec.integrator.dt;
-  if (c.kind == ControllerKind::kNone) {  // open loop: nothing to design (and no allocation)
-    d.control.design(c, m.plant, ph.layout, ph.design_network, d.plant.w, nullptr, period);
+  const std::array<Eigen::VectorXd, 2> samples{sample_angles(m, d, 0), sample_angles(m, d, 1)};
+  if (c.kind == ControllerKind::kNone) {  // open loop: nothing to design
+    design_phase(m, p, samples, d.control);
     d.designs.push_back(design);
     if (ph.spec.torque.kind == TorqueScheduleSpec::Kind::kHold) {
       d.hold = true;
@@ -369,13 +386,12 @@ void begin_phase(const Model& m, Data& d, int p) {
     }
     return;
   }
-  const std::array<Eigen::VectorXd, 2> w_now = design_state(m, d);
+  const std::array<Eigen::VectorXd, 2> w_now = design_state(m, samples);
   Eigen::VectorXd reading;
   if (c.kind == ControllerKind::kTheorem2) reading = design_reading(m, c);
   if (c.kind == ControllerKind::kExternal) {
     d.control.attach(d.external[static_cast<std::size_t>(p)], c, period);
-  } else if (!d.control.design(c, m.plant, ph.layout, ph.design_network, w_now,
-                               c.kind == ControllerKind::kTheorem2 ? &reading : nullptr, period)) {
+  } else if (!design_phase(m, p, samples, d.control)) {
     design.t1 = d.control.theorem1();
     design.t2 = d.control.theorem2();
     d.designs.push_back(design);
@@ -427,6 +443,22 @@ void issue_command(const Model& m, Data& d) {
   for (int ch = 0; ch < m.plant.n_channels; ++ch) finite = finite && std::isfinite(tau[ch]);
   if (!why.empty() || !finite) [[unlikely]] {
     controller_failed(d, tau, why);
+    return;
+  }
+  d.tau_cmd = tau;
+  d.cmd_step = d.step;
+}
+
+// a command source's command (sim/command_source.hpp), at its instants: no limits, pressures included
+void source_command(const Model& m, Data& d) {
+  const PhaseModel& ph = m.phases[d.phase];
+  if (d.cmd_step == d.step) return;
+  if (d.step % d.source_period_steps != 0 && d.step != ph.first_step) return;
+  Channels tau = d.tau_cmd;
+  const std::span<double> pressure(d.chain_input.pressure.data(), m.is_chain ? d.chain_input.pressure.size() : 0);
+  if (!d.command_source->command(m, d, tau, pressure)) [[unlikely]] {
+    fail(d, RunStatus::kInterrupted, "the command source stopped at t = " + format_number(d.t) + " s: " +
+                                         std::string(d.command_source->stop_reason()));
     return;
   }
   d.tau_cmd = tau;
@@ -577,7 +609,11 @@ RunStatus step(const Model& m, Data& d) {
   const double dt = m.spec.integrator.dt;
   // 2. control, on the readings of the current state (taken at the end of the previous step)
   BoundaryTorque u;
-  if (d.hold) {
+  if (d.command_source != nullptr) {
+    source_command(m, d);
+    if (d.status != RunStatus::kRunning) return d.status;  // the source stopped: no step with its command
+    u.offset = d.tau_cmd;
+  } else if (d.hold) {
     u.offset = d.tau_cmd;
   } else if (d.control.law() == nullptr) {
     u.schedule = &ph.schedule;
@@ -621,6 +657,14 @@ RunStatus step(const Model& m, Data& d) {
   }
   if (d.step >= m.total_steps) d.status = RunStatus::kFinished;
   return d.status;
+}
+
+void attach_command_source(Data& d, CommandSource* source, int period_steps) {
+  if (period_steps < 1)
+    throw std::invalid_argument("attach_command_source: expected period_steps >= 1, got " + std::to_string(period_steps));
+  d.command_source = source;
+  d.source_period_steps = period_steps;
+  d.cmd_step = -1;
 }
 
 std::size_t state_size(const Model& m) {

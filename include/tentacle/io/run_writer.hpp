@@ -63,6 +63,10 @@ struct RunOptions {
   /// The model compiled from `spec` when the caller has it already (the Python binding compiles first to make its
   /// controllers); null: run_to_directory compiles. Must be compile(spec)'s result for the same spec.
   std::shared_ptr<const Model> model;
+  /// When set, every command of the run comes from this source (sim/command_source.hpp; the simulated rig of
+  /// `tentacle rig serve`), attached after make_data with its instants every command_period_steps steps.
+  CommandSource* command_source = nullptr;
+  int command_period_steps = 1;
 };
 
 struct RunOutcome {

@@ -21,6 +21,8 @@ struct RigLayout {
   int n_sensors = 0;   ///< angle-network sensors per channel (0: none)
   int n_films = 0;     ///< thick-film curvature sensors (one per segment on the vertebra chain; 0: none)
   int n_segments = 0;  ///< pneumatic lock segments (pressure sensors and valves; 0: none)
+  int n_links = 0;     ///< angle samples per channel the rig reports (chain: vertebra angles; distributed: node
+                       ///< angles; the runtime designs each phase from them, as the simulation does)
   bool has_tip = false;  ///< a tip curvature sensor
   bool operator==(const RigLayout&) const = default;
 };
@@ -36,6 +38,9 @@ struct SensorFrame {
   std::uint32_t sequence = 0;    ///< incremented by the rig for every new sample (RFC 1982 serial arithmetic)
   std::int64_t timestamp_ns = 0; ///< the rig's clock at the sample, ns (the simulated rig: simulated time)
   std::uint32_t flags = 0;       ///< SensorFlags
+  std::uint32_t ack_sequence = 0;  ///< sequence of the last command the rig applied (0: none yet)
+  std::vector<double> angles;    ///< absolute angle samples (n_channels * n_links), rad, the paper's (2.2): theta
+                                 ///< then q; at rest along +Z both pi/2 (the joint encoders' sum from the base)
   std::vector<double> y;         ///< angle-network readings y_i (n_channels * n_sensors), rad m
   std::vector<double> y_rate;    ///< their rates (n_channels * n_sensors), rad m / s
   std::array<double, 2> kappa_m{0.0, 0.0};       ///< tip curvature per channel, rad/m (0 without a tip sensor)

@@ -140,4 +140,14 @@ std::string enum_choices() {
   return out;
 }
 
+template <> struct EnumNames<RigSpec::SafeState> {
+  static constexpr auto table = detail::enum_table(std::pair{RigSpec::SafeState::kZeroCurrent, "zero_current"},
+                                                   std::pair{RigSpec::SafeState::kLockAll, "lock_all"},
+                                                   std::pair{RigSpec::SafeState::kHoldTorque, "hold_torque"});
+};
+template <> struct EnumNames<RigSpec::Recovery> {
+  static constexpr auto table = detail::enum_table(std::pair{RigSpec::Recovery::kStaySafe, "stay_safe"},
+                                                   std::pair{RigSpec::Recovery::kResume, "resume"});
+};
+
 }  // namespace tentacle

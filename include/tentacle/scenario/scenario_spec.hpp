@@ -275,6 +275,27 @@ struct LimitsSpec {
   bool operator==(const LimitsSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
+/// The control runtime's safety rules on a rig (`tentacle rig control`, rig/control_runtime.hpp; docs/rig.md).
+/// Ignored by `tentacle run`.
+struct RigSpec {
+  enum class SafeState { kZeroCurrent, kLockAll, kHoldTorque };
+  enum class Recovery { kStaySafe, kResume };
+  int watchdog_periods = 3;           ///< K: no new valid sensor frame for K periods -> safe state, >= 1
+  SafeState safe_state = SafeState::kZeroCurrent;  ///< zero_current (no motor current; pressures as commanded),
+                                                   ///< lock_all (zero current, every segment at max_pressure),
+                                                   ///< hold_torque (the last command held; pressures as commanded)
+  Recovery recovery = Recovery::kStaySafe;  ///< stay_safe (until restarted) or resume (the law again after
+                                            ///< recovery_periods periods with nothing wrong)
+  int recovery_periods = 10;          ///< >= 1
+  int deadline_budget = 3;            ///< consecutive missed deadlines tolerated; one more -> safe state, >= 0
+  int stuck_frames = 25;              ///< new frames with bit-identical readings -> stuck sensor, safe; 0 = off
+  double max_reading_step = 0.05;     ///< |y_k - y_(k-1)| of an angle-network reading over one frame, rad m; 0 = off
+  double max_curvature_step = 1.0;    ///< the same for tip and film curvatures, rad/m; 0 = off
+  double current_limit = 0.0;         ///< |motor current set-point| <= this, A; 0 = plant.chain.motor.current_limit
+  double lockstep_timeout = 2.0;      ///< lockstep: wall time a frame may take before the exchange is missed, s, > 0
+  bool operator==(const RigSpec&) const = default;  ///< field-by-field, exact
+};
+
 /// One external load, constant in time, in the world frame (docs/loads.md).
 struct LoadSpec {
   enum class Kind { kPoint, kDistributed };
@@ -299,6 +320,7 @@ struct ScenarioSpec {
   WorldSpec world;
   LimitsSpec limits;
   std::vector<LoadSpec> loads;         ///< external loads on the arm (both plants), constant in time
+  RigSpec rig;                         ///< the control runtime's safety rules on a rig (ignored offline)
 
   bool operator==(const ScenarioSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };

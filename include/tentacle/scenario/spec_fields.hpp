@@ -294,6 +294,20 @@ void describe(V& v, S& p) {
   v.value("force", p.force);
 }
 
+template <class V, SpecOf<RigSpec> S>
+void describe(V& v, S& p) {
+  v.value("watchdog_periods", p.watchdog_periods);
+  v.value("safe_state", p.safe_state);
+  v.value("recovery", p.recovery);
+  v.value("recovery_periods", p.recovery_periods);
+  v.value("deadline_budget", p.deadline_budget);
+  v.value("stuck_frames", p.stuck_frames);
+  v.value("max_reading_step", p.max_reading_step);
+  v.value("max_curvature_step", p.max_curvature_step);
+  v.value("current_limit", p.current_limit);
+  v.value("lockstep_timeout", p.lockstep_timeout);
+}
+
 template <class V, SpecOf<ScenarioSpec> S>
 void describe(V& v, S& p) {
   v.value("name", p.name);
@@ -308,6 +322,7 @@ void describe(V& v, S& p) {
   v.section("world", p.world);
   v.section("limits", p.limits);
   v.list("loads", p.loads);
+  v.section("rig", p.rig);
 }
 
 }  // namespace tentacle

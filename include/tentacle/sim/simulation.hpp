@@ -59,6 +59,7 @@
 #include "tentacle/plant/chain/chain_model.hpp"
 #include "tentacle/plant/distributed_plant.hpp"
 #include "tentacle/plant/torque_schedule.hpp"
+#include "tentacle/sim/command_source.hpp"
 #include "tentacle/scenario/scenario_spec.hpp"
 #include "tentacle/sensing/angle_network.hpp"
 #include "tentacle/sensing/backbone_basis.hpp"
@@ -160,6 +161,8 @@ struct Data {
   std::string message;               ///< why the run stopped (failures, a controller's included)
   double t_fail = 0.0;               ///< s
   Warnings warnings;                 ///< runtime warnings so far (sim/warnings.hpp; check_warnings)
+  CommandSource* command_source = nullptr;  ///< replaces every command when set (sim/command_source.hpp), not owned
+  int source_period_steps = 1;       ///< the source's instants: k % source_period_steps == 0 and phase starts
 };
 
 // A Data holds no pointer into itself (the plant owns its feedback rows by value): it can be moved, e.g. into a
@@ -205,8 +208,26 @@ void set_state(const Model& m, Data& d, std::span<const double> state);
 /// and rules as make_data's `external`; the current phase's attached law is replaced, its limits and last command
 /// kept. Throws std::invalid_argument as make_data does.
 void rebind_external(const Model& m, Data& d, const ExternalControllers& external);
+/// Takes every command from `source` from the next step on (sim/command_source.hpp), at the instants
+/// k % period_steps == 0 and each phase's first step; null detaches (back to the phases' laws). The next step is an
+/// instant if its index is one (a command issued at the current step by the law is asked of the source again).
+/// Throws std::invalid_argument when period_steps < 1 (expected vs got).
+void attach_command_source(Data& d, CommandSource* source, int period_steps);
 /// One step, as described above. Returns the status after the step.
 RunStatus step(const Model& m, Data& d);
+/// The design model's node angles (per channel, n_nodes) for the plant's sensor samples `samples` (per channel:
+/// distributed, the node angles themselves; chain, the vertebra angles, sampled at the nodes by the vertebra
+/// holding each node; a planar arm's unused channel is the design model's initial shape). Allocates.
+std::array<Eigen::VectorXd, 2> design_state(const Model& m, const std::array<Eigen::VectorXd, 2>& samples);
+/// The Theorem 2 sensor of `c` as a functional of the design model's nodes (n_nodes): the tip sensor's chord, or
+/// the thick film of c.film_segment on the chain. Allocates.
+Eigen::VectorXd design_reading(const Model& m, const ControllerSpec& c);
+/// Designs phase p's controller into `pc` (PhaseController::design with the phase's controller, layout, design
+/// network and period, the design state of `samples` and, for Theorem 2, design_reading) as the run does when
+/// the phase begins: the one copy of that step, for the simulation and a rig's control runtime
+/// (rig/control_runtime.hpp). pc keeps its last command (the rate limit's start). Returns pc.ok(); allocates (off
+/// the loop). Throws std::invalid_argument for a phase of kind external.
+bool design_phase(const Model& m, int p, const std::array<Eigen::VectorXd, 2>& samples, PhaseController& pc);
 /// Time of the data, s.
 inline double time_of(const Data& d) { return d.t; }
 /// The angle samples the sensors read (distributed: node angles; chain: vertebra angles), channel ch.

@@ -47,6 +47,23 @@ double current_command(const ChainModel& m, double tau_cmd) {
   return std::clamp(i, -mo.current_limit, mo.current_limit);
 }
 
+}  // namespace tentacle::chain_internal
+
+namespace tentacle {
+
+double motor_current_command(const ChainModel& m, double tau_cmd) noexcept {
+  return chain_internal::current_command(m, tau_cmd);
+}
+
+double motor_torque_of_current(const ChainModel& m, double current) noexcept {
+  const auto& mo = m.spec.motor;
+  return current * m.spec.tendon.cable_radius * mo.gear_ratio * mo.torque_constant / mo.pulley_radius;
+}
+
+}  // namespace tentacle
+
+namespace tentacle::chain_internal {
+
 std::array<double, 2> tension_difference(const ChainModel& m, const std::array<double, 2>& tau_cmd,
                                          const std::array<double, 2>& current,
                                          const std::array<double, 2>& pulley_speed) {

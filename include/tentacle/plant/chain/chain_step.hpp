@@ -46,6 +46,13 @@ enum class ChainStatus {
 /// std::invalid_argument if dt <= 0 or u.pressure.size() != n_segments.
 ChainStatus chain_step(const ChainModel& model, ChainData& data, double dt, const ChainInput& u);
 
+/// The motor's current set-point for a boundary torque command (kTendonMotor): i = tau r_p / (r G k_t), clamped to
+/// +-motor.current_limit, A; what chain_step's motor model tracks. (tau is N m; r the cable radius.)
+double motor_current_command(const ChainModel& model, double tau_cmd) noexcept;
+/// The boundary torque a motor current gives through the gearhead, pulley and cables (friction aside), N m:
+/// i r G k_t / r_p, the inverse of motor_current_command inside the current limit.
+double motor_torque_of_current(const ChainModel& model, double current) noexcept;
+
 /// Sets joint angles and rates (size n_dof each; throws std::invalid_argument otherwise), refreshes
 /// the outputs (theta unwrapped along the chain from the base) and resets stick flags.
 void chain_set_state(const ChainModel& model, ChainData& data, const Eigen::VectorXd& q,
