@@ -3,12 +3,18 @@ find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
 # The MuJoCo comparison is optional: built only when MuJoCo (Debian libmujoco-dev) is installed.
 list(FILTER bench_sources EXCLUDE REGEX "mujoco_[^/]*_benchmark\\.cpp$")
+# The rig loop benchmark is a plain program (a loop over wall time, not Google Benchmark): its own rule below.
+list(FILTER bench_sources EXCLUDE REGEX "rig_loop_benchmark\\.cpp$")
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE tentacle_io benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The fixed-rate loop of the rig runtime: period jitter and missed deadlines under enter_realtime (POSIX)
+add_executable(rig_loop_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/rig_loop_benchmark.cpp)
+target_link_libraries(rig_loop_benchmark PRIVATE tentacle_rig fmt::fmt)
 
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY mujoco)

@@ -5,14 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include <linux/capability.h>
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -200,6 +205,54 @@ TEST(Realtime, EnterRealtimeReportsWhatItWasGranted) {
   EXPECT_EQ(locked_kb(), 0);
   leave_realtime(s);  // twice is harmless
   EXPECT_EQ(locked_kb(), 0);
+}
+
+// Takes from this process what real-time needs (CAP_IPC_LOCK, CAP_SYS_NICE; the memlock and rtprio limits to 0),
+// as for an ordinary user: the refusals are then certain, whoever runs the tests. false when that fails.
+bool drop_realtime_permissions() {
+  __user_cap_header_struct header{_LINUX_CAPABILITY_VERSION_3, 0};
+  __user_cap_data_struct data[2]{};
+  if (syscall(SYS_capget, &header, data) != 0) return false;
+  for (const int cap : {CAP_IPC_LOCK, CAP_SYS_NICE}) {
+    const auto bit = 1u << (cap % 32);
+    data[cap / 32].effective &= ~bit;
+    data[cap / 32].permitted &= ~bit;
+    data[cap / 32].inheritable &= ~bit;
+  }
+  if (syscall(SYS_capset, &header, data) != 0) return false;
+  const rlimit zero{0, 0};
+  return setrlimit(RLIMIT_MEMLOCK, &zero) == 0 && setrlimit(RLIMIT_RTPRIO, &zero) == 0;
+}
+
+// In a child process without those permissions: both refused, each with one warning line naming the call, its
+// reason and what to do; nothing is thrown and the thread keeps running under the normal scheduler.
+void enter_realtime_without_permissions() {
+  if (!drop_realtime_permissions()) {
+    std::fprintf(stderr, "could not drop the permissions\n");
+    std::_Exit(2);
+  }
+  RealtimeSetup s;
+  try {
+    s = enter_realtime(80);
+  } catch (...) {
+    std::_Exit(3);
+  }
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "%s\n", w.c_str());
+  int policy = -1;
+  sched_param p{};
+  const bool ok = !s.memory_locked && !s.fifo && s.warnings.size() == 2 && mentions(s, "mlockall") &&
+                  mentions(s, "CAP_IPC_LOCK") && mentions(s, "SCHED_FIFO refused (") && mentions(s, "CAP_SYS_NICE") &&
+                  mentions(s, "ulimit -r") && mentions(s, "rtprio") && locked_kb() == 0 &&
+                  pthread_getschedparam(pthread_self(), &policy, &p) == 0 && policy == SCHED_OTHER;
+  leave_realtime(s);
+  std::_Exit(ok ? 0 : 1);
+}
+
+TEST(Realtime, WithoutPermissionsBothAreRefusedWithWarnings) {
+  EXPECT_EXIT(enter_realtime_without_permissions(), ::testing::ExitedWithCode(0),
+              "mlockall\\(MCL_CURRENT \\| MCL_FUTURE\\) refused \\([^)]+\\): memory is not locked");
+  EXPECT_EXIT(enter_realtime_without_permissions(), ::testing::ExitedWithCode(0),
+              "SCHED_FIFO refused \\(Operation not permitted\\): the loop runs under the normal scheduler");
 }
 
 TEST(Realtime, EnterRealtimeOnAnotherThreadLeavesThisOneAlone) {
