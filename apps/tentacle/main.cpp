@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "cmd_rig.hpp"
 #include "signals.hpp"
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/io/run_writer.hpp"
@@ -58,6 +59,35 @@ int main(int argc, char** argv) {
   auto* plt = app.add_subcommand("plot", "Make the figures of a run directory (PNG and SVG, matplotlib)");
   plt->add_option("run_dir", run_dir, "Run directory written by tentacle run")->required();
 
+  // rig serve | rig control
+  cli::RigServeArgs sa;
+  cli::RigControlArgs ca;
+  auto* rigc = app.add_subcommand("rig", "Run a controller against a rig over UDP, or be the simulated rig (docs/rig.md)");
+  rigc->require_subcommand(1);
+  auto* serve = rigc->add_subcommand("serve", "The simulated rig: the scenario's plant and sensors, commanded over UDP");
+  serve->add_option("scenario", sa.scenario, "Scenario YAML file (default: the embedded default)");
+  serve->add_option("--port", sa.port, "UDP port (0: any free one, printed)")->capture_default_str();
+  bool realtime_flag = false;
+  auto* rt_flag = serve->add_flag("--realtime", realtime_flag, "Keep the plant on the wall clock (the default)");
+  auto* ls_flag = serve->add_flag("--lockstep", sa.lockstep, "Advance one control period per command received");
+  rt_flag->excludes(ls_flag);
+  serve->add_option("--faults", sa.faults, "Seeded faults: drop=P,burst=P:N,delay=D,jitter=J,dup=P,reorder=P,"
+                                           "corrupt=P,outage=T:D,stuck=T:D,spike=T:A,saturate=T,seed=S");
+  serve->add_option("--rate", sa.rate, "Control rate, Hz (default: the scenario's controller.rate_hz)");
+  serve->add_option("--set", sa.sets, "Override a field: path=value");
+  serve->add_option("--out", sa.out_dir, "Write the plant's run directory (as tentacle run)");
+  serve->add_flag("--force", sa.force, "Replace an earlier run in the output directory");
+  serve->add_option("--wait", sa.wait, "Seconds to wait for a runtime")->capture_default_str();
+  auto* control = rigc->add_subcommand("control", "The control runtime: the scenario's controllers against a rig");
+  control->add_option("scenario", ca.scenario, "Scenario YAML file (default: the embedded default)");
+  control->add_option("--link", ca.link, "The rig: udp://HOST:PORT")->required();
+  control->add_option("--out", ca.out_dir, "Run directory (resolved.yaml, timeseries.csv, timing.csv, summary.json)");
+  control->add_option("--rate", ca.rate, "Control rate, Hz (default: the scenario's controller.rate_hz)");
+  control->add_option("--set", ca.sets, "Override a field: path=value (e.g. rig.safe_state=lock_all)");
+  control->add_flag("--force", ca.force, "Replace an earlier run in the output directory");
+  control->add_flag("--no-realtime", ca.no_realtime, "Do not ask for SCHED_FIFO and mlockall");
+  control->add_option("--wait", ca.wait, "Seconds to wait for the rig's handshake and first frame")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -93,6 +123,8 @@ int main(int argc, char** argv) {
       return cli::kExitOk;
     }
     if (*plt) return cli::run_plot_script(run_dir);
+    if (*serve) return cli::rig_serve_command(sa);
+    if (*control) return cli::rig_control_command(ca);
     if (*chk)
       return cli::check_gains_command(cscenario, csets, cjson,
                                       synth_opt->count() > 0 ? std::optional<double>(synth) : std::nullopt);

@@ -298,17 +298,27 @@ struct ControlRuntime::Impl {
           }
         }
       }
-      // a stuck sensor: readings bit-identical while the angle samples move
+      // a stuck sensor: rate readings bit-identical while the angle samples move, or a film that disagrees with
+      // the curvature of its span's angle samples (its own definition, plant/chain/thick_film.hpp)
       if (rs.stuck_frames > 0) {
-        const bool same = frame.y == previous.y && frame.y_rate == previous.y_rate &&
-                          frame.kappa_m == previous.kappa_m && frame.kappa_m_rate == previous.kappa_m_rate &&
-                          frame.film_counts == previous.film_counts &&
-                          (!frame.y.empty() || layout.has_tip || !frame.film_counts.empty());
+        const bool rates = !frame.y_rate.empty() || layout.has_tip;
+        const bool same = rates && frame.y_rate == previous.y_rate && frame.kappa_m_rate == previous.kappa_m_rate;
         const bool moved = frame.angles != previous.angles;
-        stuck_count = same && moved ? stuck_count + 1 : (same ? stuck_count : 0);
+        double disagree = 0.0;
+        if (rs.max_film_disagreement > 0)
+          for (int f = 0; f < layout.n_films; ++f) {
+            const auto up = static_cast<std::size_t>(m.chain.film_upper[static_cast<std::size_t>(f)]);
+            const auto lo = static_cast<std::size_t>(m.chain.film_lower[static_cast<std::size_t>(f)]);
+            const double from_angles = (frame.angles[up] - frame.angles[lo]) / m.chain.film_length;
+            const double measured =
+                film_curvature_from_counts(m.chain.spec.film, frame.film_counts[static_cast<std::size_t>(f)]);
+            disagree = std::max(disagree, std::abs(measured - from_angles));
+          }
+        const bool film_bad = disagree > rs.max_film_disagreement;
+        stuck_count = (same && moved) || film_bad ? stuck_count + 1 : (same ? stuck_count : 0);
         if (stuck_count >= rs.stuck_frames) {
           cause = SafeCause::kStuck;
-          value = stuck_count;
+          value = film_bad ? disagree : stuck_count;
           return true;
         }
       }

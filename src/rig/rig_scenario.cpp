@@ -61,7 +61,8 @@ int prepare_rig_scenario(ScenarioSpec& spec, double rate_hz, Diagnostics& diags)
     return 0;
   }
   const double film_rate = spec.sensors.film.sampling.rate_hz;
-  if (spec.plant.kind == PlantKind::kChain && (film_rate == 0.0 || film_rate > rate))
+  const double film_steps = film_rate > 0.0 ? std::max(1.0, std::round(1.0 / (film_rate * dt))) : 1.0;
+  if (spec.plant.kind == PlantKind::kChain && film_steps < whole)
     diags.add_warning("sensors.film.sampling.rate_hz", format_number(film_rate),
                       "the films are sampled faster than the control rate (" + format_number(rate) +
                           " Hz): the runtime sees one film sample per frame, so its film rate estimate differs from "

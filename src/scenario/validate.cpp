@@ -487,6 +487,7 @@ void check_rig(Diagnostics& d, const RigSpec& r) {
   const auto non_negative = [&d](const char* key, double v) {
     if (std::isfinite(v) && v < 0.0) d.add(std::string("rig.") + key, format_number(v), "must be >= 0 (0 = off)");
   };
+  non_negative("max_film_disagreement", r.max_film_disagreement);
   non_negative("max_reading_step", r.max_reading_step);
   non_negative("max_curvature_step", r.max_curvature_step);
   if (std::isfinite(r.current_limit) && r.current_limit < 0.0)

@@ -288,7 +288,10 @@ struct RigSpec {
                                             ///< recovery_periods periods with nothing wrong)
   int recovery_periods = 10;          ///< >= 1
   int deadline_budget = 3;            ///< consecutive missed deadlines tolerated; one more -> safe state, >= 0
-  int stuck_frames = 25;              ///< new frames with bit-identical readings -> stuck sensor, safe; 0 = off
+  int stuck_frames = 25;              ///< frames in a row of a stuck sensor -> safe; 0 = off: rate readings
+                                      ///< bit-identical while the angle samples move, or a film that disagrees with
+                                      ///< the curvature its span's angle samples give by > max_film_disagreement
+  double max_film_disagreement = 0.5; ///< rad/m (a film's calibration, quantisation and lag stay well below)
   double max_reading_step = 0.05;     ///< |y_k - y_(k-1)| of an angle-network reading over one frame, rad m; 0 = off
   double max_curvature_step = 1.0;    ///< the same for tip and film curvatures, rad/m; 0 = off
   double current_limit = 0.0;         ///< |motor current set-point| <= this, A; 0 = plant.chain.motor.current_limit

@@ -302,6 +302,7 @@ void describe(V& v, S& p) {
   v.value("recovery_periods", p.recovery_periods);
   v.value("deadline_budget", p.deadline_budget);
   v.value("stuck_frames", p.stuck_frames);
+  v.value("max_film_disagreement", p.max_film_disagreement);
   v.value("max_reading_step", p.max_reading_step);
   v.value("max_curvature_step", p.max_curvature_step);
   v.value("current_limit", p.current_limit);
