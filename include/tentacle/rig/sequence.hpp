@@ -25,6 +25,8 @@ constexpr std::int64_t seq_distance(std::uint32_t a, std::uint32_t b) noexcept {
 ///   equal to the newest, or an older one already seen: `duplicated`, returns kDuplicate;
 ///   older, not seen, within the window of 64 behind the newest: `reordered` (it was counted lost), kLate;
 ///   older than the window: `late`, kLate.
+/// A number older than the first one accepted was never counted lost: it counts as `late` (kLate) even within
+/// the window.
 /// No allocation; a 64-bit window of the numbers seen.
 class SequenceTracker {
  public:
@@ -42,6 +44,7 @@ class SequenceTracker {
  private:
   bool started_ = false;
   std::uint32_t newest_ = 0;
+  std::uint32_t first_ = 0;   // the first number accepted
   std::uint64_t window_ = 0;  // bit k: newest_ - k was received
   std::uint64_t received_ = 0, lost_ = 0, duplicated_ = 0, reordered_ = 0, late_ = 0;
 };
