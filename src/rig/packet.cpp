@@ -205,7 +205,6 @@ std::size_t encode_info(PacketType type, const LinkInfo& info, std::uint32_t seq
   w.u16(0);
   w.i64(info.period_ns);
   w.u32(info.mode);
-  w.u32(0);
   return finish(w);
 }
 
@@ -324,8 +323,7 @@ DecodeStatus decode_info(std::span<const std::uint8_t> in, PacketType type, Link
   const std::uint16_t reserved16 = r.u16();
   out.period_ns = r.i64();
   out.mode = r.u32();
-  const std::uint32_t reserved32 = r.u32();
-  if (reserved8 != 0 || reserved16 != 0 || reserved32 != 0) return DecodeStatus::kBadType;
+  if (reserved8 != 0 || reserved16 != 0) return DecodeStatus::kBadType;
   if (out.layout.n_channels != 1 && out.layout.n_channels != 2) return DecodeStatus::kBadLayout;
   if (has_tip > 1 || out.period_ns < 0 || out.mode > 1) return DecodeStatus::kBadValue;
   out.layout.has_tip = has_tip == 1;
