@@ -27,3 +27,12 @@ target_include_directories(scenario_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include
 target_link_libraries(scenario_fuzzer PRIVATE Eigen3::Eigen yaml-cpp)
 target_compile_options(scenario_fuzzer PRIVATE ${TENTACLE_FUZZ_FLAGS})
 target_link_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# rig_packet_fuzzer: the rig link's packet decoders on arbitrary bytes, and the re-encoding of what they accept
+add_executable(rig_packet_fuzzer
+  rig_packet_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/src/rig/packet.cpp
+  ${PROJECT_SOURCE_DIR}/src/rig/frames.cpp)
+target_include_directories(rig_packet_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(rig_packet_fuzzer PRIVATE ${TENTACLE_FUZZ_FLAGS})
+target_link_options(rig_packet_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

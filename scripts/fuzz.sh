@@ -5,7 +5,8 @@
 # turn each into a regression case (tests/data/bad/*.yaml with '# expect:' lines, or a unit test).
 #
 #   scripts/fuzz.sh [seconds per target, default 60]     (FUZZ_JOBS=n runs n workers per target)
-# The run starts from the committed corpus fuzz/corpus/<target>/ plus the seeds (scenarios/, tests/data/bad/);
+# The run starts from the committed corpus fuzz/corpus/<target>/ plus the seeds (scenarios/, tests/data/bad/;
+# rig_packet: valid packets written by fuzz/rig_packet_seeds.cpp);
 # new interesting inputs go to build-fuzz/corpus/<target>/ (merge the small ones into fuzz/corpus/ by hand).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +18,7 @@ if [ -z "$CXX_FUZZ" ]; then echo "fuzz: clang++ not found (scripts/install-deps.
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX_FUZZ" \
   -DTENTACLE_FUZZ=ON -DTENTACLE_BUILD_TESTS=OFF -DTENTACLE_BUILD_BENCHMARKS=OFF >/dev/null
-targets=(scenario_fuzzer)
+targets=(scenario_fuzzer rig_packet_fuzzer)
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
 
 status=0
