@@ -78,7 +78,7 @@ Bytes encode(PacketType t, const LinkInfo& info) {
 
 bool same(const SensorFrame& a, const SensorFrame& b) {
   auto bits = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+    return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
   };
   return a.sequence == b.sequence && a.timestamp_ns == b.timestamp_ns && a.flags == b.flags && bits(a.y, b.y) &&
          bits(a.y_rate, b.y_rate) && bits(a.kappa_m, b.kappa_m) && bits(a.kappa_m_rate, b.kappa_m_rate) &&

@@ -337,6 +337,17 @@ TEST(UdpRigServer, DelayedFramesGoOutAtPoll) {
   EXPECT_EQ(server.fault_counters().delayed, 1u);
 }
 
+TEST(UdpLink, UnknownHostThrowsNamingTheEndpoint) {
+  try {
+    UdpRigLink link({"no-such-host.invalid", 5000}, kLayout);  // .invalid never resolves (RFC 6761)
+    FAIL() << "resolved";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("udp://no-such-host.invalid:5000: cannot resolve host 'no-such-host.invalid'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(UdpLink, ConnectTimesOutWithAReason) {
   RawSocket silent;  // receives the hellos, never answers
   UdpRigLink link({"127.0.0.1", silent.port}, kLayout);
