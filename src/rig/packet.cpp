@@ -67,17 +67,18 @@ struct Reader {
   double f64() { return std::bit_cast<double>(u64()); }
 };
 
-constexpr std::size_t kSensorFixed = 12;   // u16 n_channels, n_sensors, n_films, n_segments, u32 flags
+constexpr std::size_t kSensorFixed = 20;   // u16 n_channels, n_sensors, n_films, n_segments, n_links, reserved,
+                                           // u32 flags, u32 ack_sequence
 constexpr std::size_t kCommandFixed = 12;  // u16 n_channels, u16 n_segments, u32 flags, u32 ack_sequence
 
 bool count_ok(int n) noexcept { return n >= 0 && n <= 0xFFFF; }
 bool layout_ok(const RigLayout& l) noexcept {
   return (l.n_channels == 1 || l.n_channels == 2) && count_ok(l.n_sensors) && count_ok(l.n_films) &&
-         count_ok(l.n_segments);
+         count_ok(l.n_segments) && count_ok(l.n_links);
 }
 
-std::size_t sensor_payload(std::size_t nc, std::size_t ns, std::size_t nf, std::size_t nseg) noexcept {
-  return kSensorFixed + 8 * (2 * nc * ns) + 8 * (2 * nc) + 4 * nf + 8 * (2 * nc) + 8 * nseg;
+std::size_t sensor_payload(std::size_t nc, std::size_t ns, std::size_t nf, std::size_t nseg, std::size_t nl) noexcept {
+  return kSensorFixed + 8 * (nc * nl) + 8 * (2 * nc * ns) + 8 * (2 * nc) + 4 * nf + 8 * (2 * nc) + 8 * nseg;
 }
 std::size_t command_payload(std::size_t nc, std::size_t nseg) noexcept {
   return kCommandFixed + 8 * (2 * nc) + 8 * nseg;
@@ -137,7 +138,8 @@ std::size_t sensor_packet_size(const RigLayout& l) noexcept {
   if (!layout_ok(l)) return 0;
   return kHeaderSize +
          sensor_payload(static_cast<std::size_t>(l.n_channels), static_cast<std::size_t>(l.n_sensors),
-                        static_cast<std::size_t>(l.n_films), static_cast<std::size_t>(l.n_segments)) +
+                        static_cast<std::size_t>(l.n_films), static_cast<std::size_t>(l.n_segments),
+                        static_cast<std::size_t>(l.n_links)) +
          kCrcSize;
 }
 
@@ -153,7 +155,8 @@ std::size_t encode_sensor(const SensorFrame& f, const RigLayout& l, std::span<st
   const auto nc = static_cast<std::size_t>(l.n_channels);
   const auto ny = nc * static_cast<std::size_t>(l.n_sensors);
   if (f.y.size() != ny || f.y_rate.size() != ny || f.film_counts.size() != static_cast<std::size_t>(l.n_films) ||
-      f.pressure.size() != static_cast<std::size_t>(l.n_segments))
+      f.pressure.size() != static_cast<std::size_t>(l.n_segments) ||
+      f.angles.size() != nc * static_cast<std::size_t>(l.n_links))
     return 0;
   Writer w{out.data()};
   write_header(w, PacketType::kSensor, f.sequence, f.timestamp_ns, size - kHeaderSize - kCrcSize);
@@ -161,7 +164,11 @@ std::size_t encode_sensor(const SensorFrame& f, const RigLayout& l, std::span<st
   w.u16(static_cast<std::uint16_t>(l.n_sensors));
   w.u16(static_cast<std::uint16_t>(l.n_films));
   w.u16(static_cast<std::uint16_t>(l.n_segments));
+  w.u16(static_cast<std::uint16_t>(l.n_links));
+  w.u16(0);
   w.u32(f.flags);
+  w.u32(f.ack_sequence);
+  for (const double v : f.angles) w.f64(v);
   for (const double v : f.y) w.f64(v);
   for (const double v : f.y_rate) w.f64(v);
   for (std::size_t c = 0; c < nc; ++c) w.f64(f.kappa_m[c]);
@@ -202,7 +209,7 @@ std::size_t encode_info(PacketType type, const LinkInfo& info, std::uint32_t seq
   w.u16(static_cast<std::uint16_t>(info.layout.n_segments));
   w.u8(info.layout.has_tip ? 1 : 0);
   w.u8(0);
-  w.u16(0);
+  w.u16(static_cast<std::uint16_t>(info.layout.n_links));
   w.i64(info.period_ns);
   w.u32(info.mode);
   return finish(w);
@@ -238,21 +245,26 @@ DecodeStatus decode_sensor(std::span<const std::uint8_t> in, const RigLayout& l,
   if (const DecodeStatus s = typed_header(in, PacketType::kSensor, h); s != DecodeStatus::kOk) return s;
   if (h.payload_length < kSensorFixed) return DecodeStatus::kBadLength;
   Reader r{in.data() + kHeaderSize};
-  const std::size_t nc = r.u16(), ns = r.u16(), nf = r.u16(), nseg = r.u16();
+  const std::size_t nc = r.u16(), ns = r.u16(), nf = r.u16(), nseg = r.u16(), nl = r.u16();
+  const std::uint16_t reserved = r.u16();
   const std::uint32_t flags = r.u32();
+  const std::uint32_t ack = r.u32();
+  if (reserved != 0) return DecodeStatus::kBadType;
   if (nc != 1 && nc != 2) return DecodeStatus::kBadLayout;
-  if (sensor_payload(nc, ns, nf, nseg) != h.payload_length) return DecodeStatus::kBadLength;
+  if (sensor_payload(nc, ns, nf, nseg, nl) != h.payload_length) return DecodeStatus::kBadLength;
   if (!layout_ok(l) || nc != static_cast<std::size_t>(l.n_channels) || ns != static_cast<std::size_t>(l.n_sensors) ||
-      nf != static_cast<std::size_t>(l.n_films) || nseg != static_cast<std::size_t>(l.n_segments))
+      nf != static_cast<std::size_t>(l.n_films) || nseg != static_cast<std::size_t>(l.n_segments) ||
+      nl != static_cast<std::size_t>(l.n_links))
     return DecodeStatus::kBadLayout;
   const std::size_t ny = nc * ns;
   // the frame must be the layout's (make_sensor_frame): never write past its vectors
-  if (f.y.size() != ny || f.y_rate.size() != ny || f.film_counts.size() != nf || f.pressure.size() != nseg)
+  if (f.y.size() != ny || f.y_rate.size() != ny || f.film_counts.size() != nf || f.pressure.size() != nseg ||
+      f.angles.size() != nc * nl)
     return DecodeStatus::kBadLayout;
   // validate every float before writing anything into the frame
   {
     Reader v = r;
-    for (std::size_t k = 0; k < 2 * ny + 2 * nc; ++k)
+    for (std::size_t k = 0; k < nc * nl + 2 * ny + 2 * nc; ++k)
       if (!finite(v.f64())) return DecodeStatus::kBadValue;
     v.i += 4 * nf;
     for (std::size_t k = 0; k < 2 * nc + nseg; ++k)
@@ -261,6 +273,8 @@ DecodeStatus decode_sensor(std::span<const std::uint8_t> in, const RigLayout& l,
   f.sequence = h.sequence;
   f.timestamp_ns = h.timestamp_ns;
   f.flags = flags;
+  f.ack_sequence = ack;
+  for (double& v : f.angles) v = r.f64();
   for (double& v : f.y) v = r.f64();
   for (double& v : f.y_rate) v = r.f64();
   f.kappa_m = {0.0, 0.0};
@@ -320,10 +334,10 @@ DecodeStatus decode_info(std::span<const std::uint8_t> in, PacketType type, Link
   out.layout.n_segments = r.u16();
   const std::uint8_t has_tip = r.u8();
   const std::uint8_t reserved8 = r.u8();
-  const std::uint16_t reserved16 = r.u16();
+  out.layout.n_links = r.u16();
   out.period_ns = r.i64();
   out.mode = r.u32();
-  if (reserved8 != 0 || reserved16 != 0) return DecodeStatus::kBadType;
+  if (reserved8 != 0) return DecodeStatus::kBadType;
   if (out.layout.n_channels != 1 && out.layout.n_channels != 2) return DecodeStatus::kBadLayout;
   if (has_tip > 1 || out.period_ns < 0 || out.mode > 1) return DecodeStatus::kBadValue;
   out.layout.has_tip = has_tip == 1;

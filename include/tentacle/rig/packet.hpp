@@ -18,9 +18,9 @@
 ///
 /// Payloads (u16/u32 unsigned, i32 signed two's complement, f64 IEEE 754 binary64, all little-endian):
 ///   kHello, kRigInfo (24 bytes): u16 n_channels, u16 n_sensors, u16 n_films, u16 n_segments, u8 has_tip,
-///       u8 reserved (0), u16 reserved (0), i64 period_ns, u32 mode
-///   kSensor: u16 n_channels, u16 n_sensors, u16 n_films, u16 n_segments, u32 flags,
-///       f64 y[nc*ns], f64 y_rate[nc*ns], f64 kappa_m[nc], f64 kappa_m_rate[nc], i32 film_counts[nf],
+///       u8 reserved (0), u16 n_links, i64 period_ns, u32 mode
+///   kSensor: u16 n_channels, u16 n_sensors, u16 n_films, u16 n_segments, u16 n_links, u16 reserved (0),
+///       u32 flags, u32 ack_sequence, f64 angles[nc*nl], f64 y[nc*ns], f64 y_rate[nc*ns], f64 kappa_m[nc], f64 kappa_m_rate[nc], i32 film_counts[nf],
 ///       f64 motor_position[nc], f64 motor_current[nc], f64 pressure[nseg]
 ///   kCommand: u16 n_channels, u16 n_segments, u32 flags, u32 ack_sequence,
 ///       f64 torque[nc], f64 current[nc], f64 pressure[nseg]
