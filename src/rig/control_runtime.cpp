@@ -255,7 +255,8 @@ struct ControlRuntime::Impl {
     if (stale_seen) {
       stale_seen = false;
       cause = SafeCause::kStale;
-      value = 1;
+      value = static_cast<double>(stale_age) * 1e-9;
+      stale_age = 0;
       return true;
     }
     if (!fresh) {
@@ -437,10 +438,30 @@ struct ControlRuntime::Impl {
         plant_stopped = (frame.flags & kSensorPlantStopped) != 0;
         return true;
       }
+      if (v == SequenceTracker::Verdict::kLate) out_of_order_seen = true;  // lockstep never reorders by itself
       if (incoming.sequence == frame.sequence && cmd.sequence != 0) link.send(cmd);  // the rig missed our answer
     }
     return false;
   }
+
+  // real time: a frame's age is its one-way delay (receive time minus the rig's timestamp) above the smallest seen
+  // (the clocks' offset); older than watchdog_periods periods: stale
+  bool have_offset = false;
+  std::int64_t min_offset = 0;
+  void check_age(std::int64_t received_at, std::int64_t step_ns) noexcept {
+    (void)step_ns;
+    const std::int64_t off = received_at - frame.timestamp_ns;
+    if (!have_offset || off < min_offset) {
+      min_offset = off;
+      have_offset = true;
+    }
+    const std::int64_t age = off - min_offset;
+    if (age > m.spec.rig.watchdog_periods * period_ns) {
+      stale_seen = true;
+      stale_age = age;
+    }
+  }
+  std::int64_t stale_age = 0;
 
   void record_rtt(std::int64_t received_at) noexcept {
     const std::uint32_t a = frame.ack_sequence;
@@ -711,45 +732,16 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
   }
   // ---- the loop ----
   const std::int64_t t0 = monotonic_ns();
-  bool first = true, interrupted = false;
+  bool interrupted = false;
   std::int64_t i = 0;
   const auto n = static_cast<std::int64_t>(s.steps.size());
-  for (; have_first && i < n; ++i) {
-    const std::int64_t k = s.steps[static_cast<std::size_t>(i)];
+  const std::int64_t step_ns = s.period_ns / s.period_steps;
+  const auto stopped = [&] { return s.opts.stop != nullptr && s.opts.stop->load(); };
+  // one instant: watchdog, design, command, send, record (no allocation)
+  const auto process = [&](std::int64_t idx, bool fresh, std::int64_t jit, std::int64_t c0) {
+    const std::int64_t k = s.steps[static_cast<std::size_t>(idx)];
     const double t = static_cast<double>(k) * s.dt;
-    const int p = s.phase_of[static_cast<std::size_t>(i)];
-    if (s.opts.stop != nullptr && s.opts.stop->load()) {
-      interrupted = true;
-      break;
-    }
-    std::int64_t jit = 0;
-    bool fresh = false;
-    if (out.lockstep) {
-      if (first) {
-        fresh = true;
-      } else {
-        fresh = s.wait_lockstep(received_at, plant_stopped);
-        if (s.opts.stop != nullptr && s.opts.stop->load()) {
-          interrupted = true;
-          break;
-        }
-      }
-    } else {
-      const std::int64_t due = t0 + k * (s.period_ns / s.period_steps);
-      sleep_until_ns(due);
-      const std::int64_t wake = monotonic_ns();
-      jit = wake - due;
-      s.jitter.record(jit);
-      fresh = s.drain(wake, received_at) || first;
-      plant_stopped = (s.frame.flags & kSensorPlantStopped) != 0;
-    }
-    first = false;
-    const std::int64_t c0 = monotonic_ns();
-    if (plant_stopped) {
-      status = "rig_stopped";
-      out.message = "the rig's plant stopped at rig time " + format_number(s.frame.timestamp_ns * 1e-9) + " s";
-      break;
-    }
+    const int p = s.phase_of[static_cast<std::size_t>(idx)];
     double round_trip = std::numeric_limits<double>::quiet_NaN();
     if (fresh) {
       s.missing = 0;
@@ -758,35 +750,33 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
         round_trip = static_cast<double>(received_at - s.send_ns[slot]);
       s.record_rtt(received_at);
       s.reader.read(s.frame, t, k);
+      if (!out.lockstep) s.check_age(received_at, step_ns);
     } else {
       ++s.missing;
     }
-    // a new phase: its design from this frame's angles (off the loop thread)
-    if (p != s.phase) {
+    if (p != s.phase) {  // a new phase: its design from this frame's angles, off the loop thread
       s.phase = p;
       s.request_design(p);
     }
     const bool ready = s.take_design(out.lockstep);
     if (!ready) ++out.design_hold_instants;
-    if (ready && !s.design_ok && !s.safe) s.enter_safe(t, i, SafeCause::kDesignFailed, p);
+    if (ready && !s.design_ok && !s.safe) s.enter_safe(t, idx, SafeCause::kDesignFailed, p);
     SafeCause cause{};
     double value = 0;
-    const bool tripped = s.check(fresh, cause, value);
-    if (tripped) {
-      s.enter_safe(t, i, cause, value);
+    if (s.check(fresh, cause, value)) {
+      s.enter_safe(t, idx, cause, value);
     } else if (s.safe && m.spec.rig.recovery == RigSpec::Recovery::kResume && fresh && s.design_ok) {
       if (++s.good_streak >= m.spec.rig.recovery_periods) {
         s.safe = false;
         s.good_streak = 0;
-        s.log_event(t, i, SafeCause::kResumed, 0);
+        s.log_event(t, idx, SafeCause::kResumed, 0);
       }
     }
     if (fresh) {
-      std::swap(s.previous, s.frame);
-      s.frame = s.previous;  // same sizes: a copy without allocation
+      s.previous = s.frame;  // same sizes: a copy without allocation
       s.have_previous = true;
     }
-    s.command(i, t, p, fresh, ready);
+    s.command(idx, t, p, fresh, ready);
     ++s.cmd.sequence;
     s.cmd.timestamp_ns = out.lockstep ? std::llround(t * 1e9) : monotonic_ns() - t0;
     const std::int64_t sent = monotonic_ns();
@@ -799,18 +789,91 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
     if (s.safe) ++out.safe_instants;
     if (!out.lockstep) {  // a deadline missed: this instant's work ended after the next instant was due
       const std::int64_t next_due =
-          t0 + (i + 1 < n ? s.steps[static_cast<std::size_t>(i + 1)] : k + s.period_steps) * (s.period_ns / s.period_steps);
+          t0 + (idx + 1 < n ? s.steps[static_cast<std::size_t>(idx + 1)] : k + s.period_steps) * step_ns;
       if (monotonic_ns() > next_due) {
         ++out.missed_deadlines;
         if (++s.consecutive_misses > m.spec.rig.deadline_budget && !s.safe)
-          s.enter_safe(t, i, SafeCause::kDeadlines, s.consecutive_misses);
+          s.enter_safe(t, idx, SafeCause::kDeadlines, s.consecutive_misses);
       } else {
         s.consecutive_misses = 0;
       }
     }
     s.push_record(t, p, fresh, jit, comp, round_trip);
-    out.instants = i + 1;
+    out.instants = idx + 1;
     out.t_end = t;
+  };
+  if (have_first && out.lockstep) {
+    // lockstep: the rig's frames drive the instants (each frame's time names its instant); a wait that times out
+    // is a period without a frame for the watchdog, and the rig, still waiting, gets the (safe) answer again
+    bool fresh = true;  // the first frame, taken before the loop
+    std::int64_t silent_ns = 0;
+    while (i < n) {
+      if (stopped()) {
+        interrupted = true;
+        break;
+      }
+      if (!fresh) {
+        const std::int64_t w0 = monotonic_ns();
+        fresh = s.wait_lockstep(received_at, plant_stopped);
+        if (stopped()) {
+          interrupted = true;
+          break;
+        }
+        if (plant_stopped) {
+          status = "rig_stopped";
+          out.message = "the rig's plant stopped at t = " + format_number(static_cast<double>(s.frame.timestamp_ns) * 1e-9) + " s";
+          break;
+        }
+        if (!fresh) {  // no frame within rig.lockstep_timeout
+          silent_ns += monotonic_ns() - w0;
+          ++s.missing;
+          SafeCause cause{};
+          double value = 0;
+          if (s.check(false, cause, value)) s.enter_safe(out.t_end, i, cause, value);
+          if (s.safe) {
+            s.command(std::max<std::int64_t>(i - 1, 0), out.t_end, std::max(s.phase, 0), false, false);
+            ++s.cmd.sequence;
+            s.link.send(s.cmd);
+          }
+          if (silent_ns > std::llround(s.opts.connect_timeout * 1e9)) {
+            status = "rig_stopped";
+            out.message = "no frame from the rig for " + format_number(static_cast<double>(silent_ns) * 1e-9) + " s";
+            break;
+          }
+          continue;
+        }
+        silent_ns = 0;
+      }
+      fresh = false;
+      // the instant this frame belongs to
+      const std::int64_t stamp = s.frame.timestamp_ns;
+      while (i < n && std::llround(static_cast<double>(s.steps[static_cast<std::size_t>(i)]) * s.dt * 1e9) < stamp) ++i;
+      if (i >= n) break;
+      if (std::llround(static_cast<double>(s.steps[static_cast<std::size_t>(i)]) * s.dt * 1e9) != stamp) {
+        s.out_of_order_seen = true;  // not an instant of this schedule: refused, answered safe below
+      }
+      process(i, true, 0, monotonic_ns());
+      ++i;
+    }
+  } else if (have_first) {
+    for (; i < n; ++i) {
+      if (stopped()) {
+        interrupted = true;
+        break;
+      }
+      const std::int64_t k = s.steps[static_cast<std::size_t>(i)];
+      const std::int64_t due = t0 + k * step_ns;
+      sleep_until_ns(due);
+      const std::int64_t wake = monotonic_ns();
+      s.jitter.record(wake - due);
+      const bool fresh = s.drain(wake, received_at) || i == 0;
+      if ((s.frame.flags & kSensorPlantStopped) != 0) {
+        status = "rig_stopped";
+        out.message = "the rig's plant stopped at rig time " + format_number(static_cast<double>(s.frame.timestamp_ns) * 1e-9) + " s";
+        break;
+      }
+      process(i, fresh, wake - due, wake);
+    }
   }
   // ---- after the loop: the safe command on an interrupt, the final command, the files ----
   if (interrupted) {

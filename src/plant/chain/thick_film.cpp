@@ -24,6 +24,7 @@ long film_adc_counts(const ChainThickFilmSpec& f, double bridge_voltage, bool* s
 
 double film_curvature_from_counts(const ChainThickFilmSpec& f, long counts) {
   // V = counts LSB / G;  V = -(V_ex / 2) tanh(beta kappa / 2)  =>  kappa = (2 / beta) atanh(-2 V / V_ex).
+  if (counts == 0) return 0.0;  // +0, not the -0 that -2 v / V_ex gives
   const double v = static_cast<double>(counts) * lsb(f) / f.gain;
   const double x = std::clamp(-2.0 * v / f.excitation, -1.0 + 1e-15, 1.0 - 1e-15);
   return 2.0 / f.beta * std::atanh(x);
