@@ -45,9 +45,16 @@ int rig_serve_command(const RigServeArgs& a) {
   rig::SimRigOptions o;
   if (!a.faults.empty()) rig::parse_faults(a.faults, o.faults, diags);
   if (a.port < 0 || a.port > 65535) diags.add("--port", std::to_string(a.port), "must be in 0..65535 (0: any free port)");
-  if (a.lockstep && (o.faults.delay > 0 || o.faults.jitter > 0))
-    diags.add("--faults.delay", rig::to_string(o.faults),
-              "delay and jitter need --realtime (in lockstep the rig's time stands still while it waits)");
+  // in lockstep the faults' clock is the simulated time, which stands still while the rig waits for a command
+  if (a.lockstep && o.faults.delay > 0)
+    diags.add("--faults.delay", format_number(o.faults.delay), "needs --realtime (in lockstep the rig's time stands "
+                                                               "still while it waits: a delayed frame never leaves)");
+  if (a.lockstep && o.faults.jitter > 0)
+    diags.add("--faults.jitter", format_number(o.faults.jitter), "needs --realtime (in lockstep the rig's time stands "
+                                                                 "still while it waits: a delayed frame never leaves)");
+  if (a.lockstep && o.faults.outage_at >= 0)
+    diags.add("--faults.outage", format_number(o.faults.outage_at) + ":" + format_number(o.faults.outage_for),
+              "needs --realtime (in lockstep the rig's time stands still while it waits: the outage would not end)");
   int period_steps = 0;
   const auto spec = load_rig_scenario(a.scenario, a.sets, a.rate, diags, period_steps);
   if (!report(diags, "rig serve input" + (a.scenario.empty() ? std::string() : " (" + a.scenario + ")")))

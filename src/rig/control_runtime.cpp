@@ -267,7 +267,7 @@ struct ControlRuntime::Impl {
       }
       return false;
     }
-    if ((frame.flags & kSensorRigSafe) != 0) {
+    if ((frame.flags & kSensorRigSafe) != 0 && !safe) {  // the rig's own watchdog (not the echo of ours)
       cause = SafeCause::kRigSafe;
       value = 1;
       return true;
@@ -324,12 +324,13 @@ struct ControlRuntime::Impl {
         }
       }
     }
-    // a saturated motor: the current at its limit for two frames while the set-point is below 90 % of it
+    // a saturated motor: the current near its limit (>= 95 %) for two frames while the set-point is below 80 % of it
+    // (a healthy current loop, tau_e = 0.5 ms, leaves that band within a frame of a step down from the limit)
     if (m.is_chain && m.chain.spec.actuator == ChainActuator::kTendonMotor) {
       const double lim = m.chain.spec.motor.current_limit;
       bool sat = false;
       for (int ch = 0; ch < layout.n_channels; ++ch)
-        sat = sat || (std::abs(frame.motor_current[ch]) >= 0.999 * lim && std::abs(cmd.current[ch]) < 0.9 * lim);
+        sat = sat || (std::abs(frame.motor_current[ch]) >= 0.95 * lim && std::abs(cmd.current[ch]) < 0.8 * lim);
       saturated_count = sat ? saturated_count + 1 : 0;
       if (saturated_count >= 2) {
         cause = SafeCause::kMotorSaturated;
@@ -462,6 +463,17 @@ struct ControlRuntime::Impl {
     }
   }
   std::int64_t stale_age = 0;
+
+  // the rig's plant stopped: its normal end (status unchanged), or a failure
+  void rig_stopped(std::string& status, std::string& message) const {
+    const double t = static_cast<double>(frame.timestamp_ns) * 1e-9;
+    if ((frame.flags & kSensorPlantFailed) != 0) {
+      status = "rig_stopped";
+      message = "the rig's plant stopped early, at rig time " + format_number(t) + " s";
+    } else {
+      message = "the rig's plant reached its end (rig time " + format_number(t) + " s)";
+    }
+  }
 
   void record_rtt(std::int64_t received_at) noexcept {
     const std::uint32_t a = frame.ack_sequence;
@@ -820,8 +832,7 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
           break;
         }
         if (plant_stopped) {
-          status = "rig_stopped";
-          out.message = "the rig's plant stopped at t = " + format_number(static_cast<double>(s.frame.timestamp_ns) * 1e-9) + " s";
+          s.rig_stopped(status, out.message);
           break;
         }
         if (!fresh) {  // no frame within rig.lockstep_timeout
@@ -868,8 +879,7 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
       s.jitter.record(wake - due);
       const bool fresh = s.drain(wake, received_at) || i == 0;
       if ((s.frame.flags & kSensorPlantStopped) != 0) {
-        status = "rig_stopped";
-        out.message = "the rig's plant stopped at rig time " + format_number(static_cast<double>(s.frame.timestamp_ns) * 1e-9) + " s";
+        s.rig_stopped(status, out.message);
         break;
       }
       process(i, fresh, wake - due, wake);
@@ -898,9 +908,15 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
   s.writer_done = true;
   writer.join();
   if (status == "ok" && !s.events.empty()) status = "safe";
-  if (status == "ok" && out.instants < n) status = "rig_stopped";
-  if (out.message.empty())
-    out.message = status == "ok" ? "every instant commanded" : "the safe state was entered (see safety.events)";
+  if (status == "ok" && out.instants < n && out.lockstep) status = "rig_stopped";
+  if (status == "safe") {
+    const SafetyEvent& e = s.events.front();
+    out.message = std::string("the safe state was entered: ") + to_string(e.cause) + " at t = " + format_number(e.t) +
+                  " s" + (s.events.size() > 1 ? " (and " + std::to_string(s.events.size() - 1) + " more events)" : "") +
+                  (out.message.empty() ? "" : "; " + out.message);
+  } else if (out.message.empty()) {
+    out.message = "every instant commanded";
+  }
   out.status = status;
   out.exit_code = status == "ok" ? 0 : 1;
   out.events = s.events;

@@ -48,7 +48,8 @@ class SimRigSource final : public CommandSource {
     ++out_.exchanges;
     bool got = false;
     if (opts_.lockstep) {
-      const std::int64_t t0 = monotonic_ns(), give_up = t0 + std::llround(m.spec.rig.lockstep_timeout * 1e9);
+      // the runtime may be slow (a phase design) or the link lossy: re-send every 50 ms, give up after --wait
+      const std::int64_t t0 = monotonic_ns(), give_up = t0 + std::llround(opts_.hello_timeout * 1e9);
       std::int64_t resend = t0 + kResendNs;
       while (!got) {
         if (opts_.stop != nullptr && opts_.stop->load()) {
@@ -62,7 +63,7 @@ class SimRigSource final : public CommandSource {
         }
         const std::int64_t now = monotonic_ns();
         if (now >= give_up) {
-          reason_ = "no command from the runtime within rig.lockstep_timeout";
+          reason_ = "no command from the runtime within --wait";
           return false;
         }
         if (now >= resend) {
@@ -90,9 +91,11 @@ class SimRigSource final : public CommandSource {
     if (opts_.lockstep && got) take(m, tau, pressure);
     if (got) {
       last_cmd_ns_ = monotonic_ns();
+      armed_ = true;
     } else {
       ++out_.missed;
-      if (monotonic_ns() - last_cmd_ns_ > opts_.rig_timeout_periods * period_ns_) rig_safe_ = true;
+      // the rig's own watchdog, armed by the first command (before it the rig holds its initial zero command)
+      if (armed_ && monotonic_ns() - last_cmd_ns_ > opts_.rig_timeout_periods * period_ns_) rig_safe_ = true;
       if (rig_safe_) tau = {0.0, 0.0};
     }
     if (rig_safe_) ++out_.rig_safe_periods;
@@ -108,9 +111,10 @@ class SimRigSource final : public CommandSource {
 
   // the last frame: the plant stopped (its end, or a failure)
   void send_final(const Model& m, const Data& d) noexcept {
+    const bool failed = d.status != RunStatus::kFinished;
     frame_.sequence = ++seq_;
     frame_.timestamp_ns = opts_.lockstep ? std::llround(d.t * 1e9) : monotonic_ns() - start_ns_;
-    frame_.flags = kSensorPlantStopped | (rig_safe_ ? kSensorRigSafe : 0u);
+    frame_.flags = kSensorPlantStopped | (failed ? kSensorPlantFailed : 0u) | (rig_safe_ ? kSensorRigSafe : 0u);
     frame_.ack_sequence = last_applied_;
     sense_frame(m, d, frame_);
     const std::int64_t now_fault = fault_clock(std::llround(d.t * 1e9));
@@ -147,7 +151,7 @@ class SimRigSource final : public CommandSource {
   SensorFaults sfaults_;
   std::int64_t period_ns_ = 0, start_ns_ = 0, last_cmd_ns_ = 0;
   std::uint32_t seq_ = 0, last_applied_ = 0, newest_cmd_ = 0;
-  bool rig_safe_ = false;
+  bool rig_safe_ = false, armed_ = false;
   const char* reason_ = "";
 };
 

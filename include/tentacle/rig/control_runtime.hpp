@@ -20,7 +20,7 @@
 ///      frame (real time: one already received), more than deadline_budget consecutive missed deadlines, a stuck
 ///      sensor (stuck_frames new frames with bit-identical readings while the angle samples change), a spike (a
 ///      reading that jumps by more than max_reading_step / max_curvature_step in one frame), a saturated motor (the
-///      measured current at its limit for two frames while the set-point is below 90 % of it), a design that
+///      measured current at >= 95 % of its limit for two frames while the set-point is below 80 % of it), a design that
 ///      failed, a law that failed (a non-finite command or Controller::failure()), or the rig reporting its own
 ///      safe state: each puts the runtime in the safe state at once (the command of this very instant), logged with
 ///      time and cause (RuntimeOutcome::events, summary.json "safety");

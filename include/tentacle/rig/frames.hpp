@@ -30,7 +30,8 @@ struct RigLayout {
 /// Bits of SensorFrame::flags.
 enum SensorFlags : std::uint32_t {
   kSensorRigSafe = 1u << 0,      ///< the rig is in its safe state (it applied a safe command, or its own watchdog)
-  kSensorPlantStopped = 1u << 1, ///< the (simulated) plant stopped: a numerical failure or the end of its scenario
+  kSensorPlantStopped = 1u << 1, ///< the (simulated) plant stopped: the end of its scenario, or a failure
+  kSensorPlantFailed = 1u << 2,  ///< with kSensorPlantStopped: it stopped early (a numerical failure, an interrupt)
 };
 
 /// One sample of the rig's sensors.

@@ -8,7 +8,7 @@
 /// At every control instant (every period_steps steps, and at each phase's first step) the rig sends a sensor
 /// frame (rig/frame_mapping.hpp sense_frame, then the sensor faults) and takes a command:
 ///   lockstep:  it waits for the command answering this frame (ack_sequence = the frame's sequence), re-sending
-///              the frame every 50 ms, up to rig.lockstep_timeout; the plant then advances one period. The run is
+///              the frame every 50 ms, up to hello_timeout (--wait); the plant then advances one period. The run is
 ///              independent of the wall clock: its directory equals `tentacle run`'s bit for bit (summary.json's
 ///              wall_seconds aside) when the runtime commands what the offline controller would;
 ///   real time: instant k is due at start + t_k on CLOCK_MONOTONIC; the rig sends the frame then, waits up to
@@ -36,7 +36,7 @@ struct SimRigOptions {
   int port = 5005;            ///< UDP port (0: any free one; the rig prints it)
   bool lockstep = false;      ///< lockstep (true) or real time
   FaultSpec faults;           ///< seeded faults (rig/faults.hpp)
-  double hello_timeout = 60;  ///< s to wait for the runtime's kHello
+  double hello_timeout = 60;  ///< s to wait for the runtime's kHello, and (lockstep) for each command
   int rig_timeout_periods = 10;
   std::string out_dir;        ///< the run directory; empty: none written
   bool force = false;

@@ -19,6 +19,9 @@ namespace {
 
 double sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
+// stick <-> slip switches of one DOF in one substep after which it is held at the static bound
+constexpr std::uint8_t kBoundaryFlips = 4;
+
 // Pressure lag and motor current lag over h (exact exponentials), then friction limits per DOF.
 void advance_slow_states(const ChainModel& m, ChainData& d, double h, const ChainInput& u) {
   const auto& pn = m.spec.pneumatic;
@@ -50,7 +53,8 @@ void joint_forces(const ChainModel& m, ChainData& d, const ChainInput& u, double
   w.tau = -(m.stiffness.array() * w.q_th.array() + m.damping.array() * w.v_th.array()).matrix();
   w.tau.array() += w.armature.array() * w.x.array();  // modified-Newton correction (exact at the fixed point)
   for (int k = 0; k < m.n_dof; ++k)
-    if (w.mode[k] == 0) w.tau(k) += w.sign(k) * w.friction_kinetic(k);
+    if (w.mode[k] == 0)
+      w.tau(k) += w.sign(k) * (w.flips[k] >= kBoundaryFlips ? w.friction_static(k) : w.friction_kinetic(k));
   w.motor_beta = {0.0, 0.0};
   if (m.n_cables == 0) return;
   ci::cable_jacobian(m, w.q_th, w.cable_jacobian);
@@ -112,6 +116,7 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
     else w.sign(k) = -sgn(w.v0(k));
   }
   for (int k = 0; k < m.n_dof; ++k) w.dv(k) = w.mode[k] ? -w.v0(k) : h * w.warm(k);
+  std::fill(w.flips.begin(), w.flips.end(), 0);
   const double vscale = 1.0 + w.v0.cwiseAbs().maxCoeff();
   int switches = 0;
   const int max_switches = 4 * m.n_dof + 8;
@@ -135,10 +140,15 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
     bool changed = false;
     for (int k = 0; k < m.n_dof; ++k) {
       if (!(w.friction_static(k) > 0.0)) continue;
+      if (w.flips[k] >= kBoundaryFlips) continue;  // held at the static bound for the rest of the substep
       if (w.mode[k] == 1 && std::abs(w.lambda(k)) > w.friction_static(k)) {
-        w.mode[k] = 0, w.sign(k) = sgn(w.lambda(k)), changed = true;
+        w.mode[k] = 0, w.sign(k) = sgn(w.lambda(k)), changed = true, ++w.flips[k];
       } else if (w.mode[k] == 0 && (w.v0(k) + w.dv_new(k)) * w.sign(k) >= 0.0) {
-        w.mode[k] = 1, w.dv_new(k) = -w.v0(k), changed = true;
+        w.mode[k] = 1, w.dv_new(k) = -w.v0(k), changed = true, ++w.flips[k];
+        // a DOF that keeps switching sits at the stick/slip boundary (the force to hold it just above mu_s N, the
+        // kinetic friction too weak to keep it sliding): it slips against the static bound, which holds it at
+        // about zero speed, instead of cycling the active set until the substep fails
+        if (w.flips[k] >= kBoundaryFlips) w.mode[k] = 0, w.dv_new(k) = 0.0;
       }
     }
     if (changed && ++switches > max_switches) return false;

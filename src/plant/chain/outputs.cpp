@@ -115,6 +115,7 @@ ChainData make_chain_data(const ChainModel& m) {
   w.mode.assign(n, 0);
   w.pressure0.assign(m.n_segments, 0.0);
   w.stick0.assign(n, 0);
+  w.flips.assign(n, 0);
   if (m.dimension == 2) {
     w.Xp.resize(n), w.IAp.resize(n), w.vp.resize(n), w.cp.resize(n), w.pAp.resize(n), w.ap.resize(n), w.Up.resize(n);
   } else {

@@ -83,6 +83,8 @@ struct ChainData {
     std::array<double, 2> motor_beta{0.0, 0.0};
     std::vector<std::uint8_t> mode;       ///< per DOF: 0 free, 1 stick
     std::vector<std::uint8_t> stick0;     ///< stick flags at the start of a substep
+    std::vector<std::uint8_t> flips;      ///< per DOF: stick <-> slip switches in this substep; >= 3: held at the
+                                          ///< static bound (slip with the static friction, no re-stick)
     std::vector<double> pressure0;        ///< pressures at the start of a substep
     std::array<double, 2> current0{0.0, 0.0};
     std::vector<Eigen::Matrix3d> Xp, IAp; ///< planar ABA (n_dof)
