@@ -14,8 +14,10 @@ using namespace tentacle::rig;
 
 namespace {
 
+// {n_channels, n_sensors, n_films, n_segments, n_links, has_tip}
 const RigLayout kLayouts[] = {
-    {1, 0, 0, 0, false}, {1, 3, 0, 0, true}, {2, 4, 5, 3, true}, {2, 0, 7, 0, false}, {1, 1, 1, 1, false},
+    {1, 0, 0, 0, 0, false}, {1, 3, 0, 0, 0, true}, {2, 4, 5, 3, 6, true}, {2, 0, 7, 0, 8, false},
+    {1, 1, 1, 1, 1, false}, {1, 0, 0, 0, 12, false},
 };
 
 std::vector<std::uint8_t>& out_buffer() {
@@ -38,7 +40,8 @@ void check_sensor(std::span<const std::uint8_t> in, const RigLayout& l) {
   if (s == DecodeStatus::kOk) {
     require_same(in, encode_sensor(f, l, out_buffer()), "sensor");
   } else if (f.y != before.y || f.sequence != before.sequence || f.film_counts != before.film_counts ||
-             f.pressure != before.pressure || f.flags != before.flags) {
+             f.pressure != before.pressure || f.flags != before.flags || f.angles != before.angles ||
+             f.ack_sequence != before.ack_sequence) {
     std::fprintf(stderr, "rig_packet_fuzzer: a failed sensor decode (%s) wrote into the frame\n", to_string(s));
     std::abort();
   }
@@ -70,12 +73,12 @@ void check_all(std::span<const std::uint8_t> in) {
     check_command(in, l);
   }
   // the layout the packet itself announces (reaches the float checks of any layout)
-  if (hs == DecodeStatus::kOk && h.type == PacketType::kSensor && h.payload_length >= 8) {
-    const RigLayout l{u16_at(in, 24), u16_at(in, 26), u16_at(in, 28), u16_at(in, 30), false};
+  if (hs == DecodeStatus::kOk && h.type == PacketType::kSensor && h.payload_length >= 10) {
+    const RigLayout l{u16_at(in, 24), u16_at(in, 26), u16_at(in, 28), u16_at(in, 30), u16_at(in, 32), false};
     if ((l.n_channels == 1 || l.n_channels == 2) && sensor_packet_size(l) == size) check_sensor(in, l);
   }
   if (hs == DecodeStatus::kOk && h.type == PacketType::kCommand && h.payload_length >= 4) {
-    const RigLayout l{u16_at(in, 24), 0, 0, u16_at(in, 26), false};
+    const RigLayout l{u16_at(in, 24), 0, 0, u16_at(in, 26), 0, false};
     if ((l.n_channels == 1 || l.n_channels == 2) && command_packet_size(l) == size) check_command(in, l);
   }
   for (const PacketType t : {PacketType::kHello, PacketType::kRigInfo}) {

@@ -20,13 +20,16 @@ static void write(const std::string& path, const std::vector<std::uint8_t>& b, s
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : "fuzz/corpus/rig_packet";
-  const RigLayout layouts[] = {{1, 0, 0, 0, false}, {1, 3, 0, 0, true}, {2, 4, 5, 3, true}};
+  // {n_channels, n_sensors, n_films, n_segments, n_links, has_tip}
+  const RigLayout layouts[] = {{1, 0, 0, 0, 0, false}, {1, 3, 0, 0, 4, true}, {2, 4, 5, 3, 6, true}};
   std::vector<std::uint8_t> b(kMaxPacketSize);
   int k = 0;
   for (const RigLayout& l : layouts) {
     SensorFrame f = make_sensor_frame(l);
     f.sequence = 100u + static_cast<std::uint32_t>(k);
     f.timestamp_ns = 2'000'000 * (k + 1);
+    f.ack_sequence = k == 0 ? 0u : 6u + static_cast<std::uint32_t>(k);  // 0: no command applied yet
+    for (std::size_t i = 0; i < f.angles.size(); ++i) f.angles[i] = 1.5707963267948966 + 0.05 * static_cast<double>(i);
     for (std::size_t i = 0; i < f.y.size(); ++i) f.y[i] = 0.01 * static_cast<double>(i);
     for (std::size_t i = 0; i < f.film_counts.size(); ++i) f.film_counts[i] = static_cast<std::int32_t>(i) - 2;
     f.kappa_m = {1.5, -0.5};

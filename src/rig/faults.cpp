@@ -296,8 +296,8 @@ int LinkFaults::next_due(std::int64_t now_ns) noexcept {
 
 // ---- SensorFaults ----------------------------------------------------------------------------------------
 
-SensorFaults::SensorFaults(const FaultSpec& spec, const RigLayout& layout)
-    : spec_(spec), frozen_(make_sensor_frame(layout)) {}
+SensorFaults::SensorFaults(const FaultSpec& spec, const RigLayout& layout, double film_counts_per_unit)
+    : spec_(spec), film_counts_per_unit_(film_counts_per_unit), frozen_(make_sensor_frame(layout)) {}
 
 namespace {
 template <class V>
@@ -327,7 +327,7 @@ void SensorFaults::apply(double t, SensorFrame& f) noexcept {
   if (spec_.spike_at >= 0.0 && !spiked_ && t >= spec_.spike_at) {
     for (double& y : f.y) y += spec_.spike;
     for (double& k : f.kappa_m) k += spec_.spike;
-    const double dc = std::round(spec_.spike * 100.0);
+    const double dc = std::round(spec_.spike * film_counts_per_unit_);
     for (std::int32_t& c : f.film_counts) {
       const double v = std::clamp(static_cast<double>(c) + dc, static_cast<double>(std::numeric_limits<std::int32_t>::min()),
                                   static_cast<double>(std::numeric_limits<std::int32_t>::max()));

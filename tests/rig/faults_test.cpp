@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -374,10 +375,11 @@ TEST(LinkFaults, FullQueueDrops) {
 
 // ---- SensorFaults ----------------------------------------------------------------------------------------
 
-const RigLayout kLayout{2, 2, 3, 1, true};
+const RigLayout kLayout{2, 2, 3, 1, 4, true};
 
 SensorFrame frame_at(double t) {
   SensorFrame f = make_sensor_frame(kLayout);
+  for (std::size_t i = 0; i < f.angles.size(); ++i) f.angles[i] = 1.5 + t + 0.001 * static_cast<double>(i);
   for (std::size_t i = 0; i < f.y.size(); ++i) f.y[i] = t + 0.01 * static_cast<double>(i);
   for (std::size_t i = 0; i < f.y_rate.size(); ++i) f.y_rate[i] = -t;
   f.kappa_m = {2 * t, 3 * t};
@@ -406,7 +408,8 @@ TEST(SensorFaults, StuckFreezesTheReadings) {
     EXPECT_EQ(f.kappa_m, want.kappa_m) << t;
     EXPECT_EQ(f.kappa_m_rate, want.kappa_m_rate) << t;
     EXPECT_EQ(f.film_counts, want.film_counts) << t;
-    // the motor and the pressure keep reading
+    // the motor, the pressure and the joint angles keep reading (the runtime's film-vs-angle check)
+    EXPECT_EQ(f.angles, own.angles) << t;
     EXPECT_EQ(f.motor_position, own.motor_position) << t;
     EXPECT_EQ(f.pressure, own.pressure) << t;
   }
@@ -444,11 +447,38 @@ TEST(SensorFaults, SpikeOnce) {
     EXPECT_EQ(f.kappa_m[1], own.kappa_m[1] + a);
     EXPECT_EQ(f.kappa_m_rate, own.kappa_m_rate);
     for (std::size_t i = 0; i < f.film_counts.size(); ++i)
-      EXPECT_EQ(f.film_counts[i], own.film_counts[i] + (k == 4 ? 250 : 0)) << t;
+      EXPECT_EQ(f.film_counts[i], own.film_counts[i] + (k == 4 ? 250 : 0)) << t;  // default 100 counts per rad/m
+    EXPECT_EQ(f.angles, own.angles);
     EXPECT_EQ(f.motor_position, own.motor_position);
   }
   EXPECT_EQ(sf.counters().spikes, 1u);
   EXPECT_FALSE(sf.motor_saturated(100.0));
+}
+
+TEST(SensorFaults, SpikeThroughTheFilmSensitivity) {
+  // A rad/m of film curvature at 2500 counts per rad/m: round(0.0123 * 2500) = round(30.75) = 31 counts; the
+  // angle-network readings and the tip curvature are offset by A itself, whatever the films' sensitivity
+  FaultSpec s;
+  s.spike_at = 0.0;
+  s.spike = 0.0123;
+  SensorFaults sf(s, kLayout, 2500.0);
+  SensorFrame f = frame_at(0.5);
+  sf.apply(0.5, f);
+  const SensorFrame own = frame_at(0.5);
+  for (std::size_t i = 0; i < f.film_counts.size(); ++i) EXPECT_EQ(f.film_counts[i], own.film_counts[i] + 31) << i;
+  for (std::size_t i = 0; i < f.y.size(); ++i) EXPECT_EQ(f.y[i], own.y[i] + 0.0123) << i;
+  EXPECT_EQ(f.kappa_m[0], own.kappa_m[0] + 0.0123);
+  EXPECT_EQ(f.kappa_m[1], own.kappa_m[1] + 0.0123);
+  // a negative sensitivity (a bridge wired the other way) offsets the other way: round(-30.75) = -31
+  SensorFaults neg(s, kLayout, -2500.0);
+  SensorFrame g = frame_at(0.5);
+  neg.apply(0.5, g);
+  for (std::size_t i = 0; i < g.film_counts.size(); ++i) EXPECT_EQ(g.film_counts[i], own.film_counts[i] - 31) << i;
+  // the offset saturates at the i32 range instead of wrapping
+  SensorFaults huge(s, kLayout, 1e12);
+  SensorFrame h = frame_at(0.5);
+  huge.apply(0.5, h);
+  for (const std::int32_t c : h.film_counts) EXPECT_EQ(c, std::numeric_limits<std::int32_t>::max());
 }
 
 TEST(SensorFaults, NegativeSpikeRoundsTheCountsAndSaturates) {

@@ -24,12 +24,14 @@ std::int64_t mono_ns() {
 }
 constexpr std::int64_t kMs = 1'000'000;
 
-const RigLayout kLayout{2, 3, 2, 1, true};
+const RigLayout kLayout{2, 3, 2, 1, 4, true};  // {channels, sensors, films, segments, links, tip}
 
 SensorFrame sensor(std::uint32_t k) {
   SensorFrame f = make_sensor_frame(kLayout);
   f.sequence = k;
   f.timestamp_ns = 1000 * static_cast<std::int64_t>(k);
+  f.ack_sequence = k == 0 ? 0 : k + 99;  // the command of the previous round (0: none applied yet)
+  for (std::size_t i = 0; i < f.angles.size(); ++i) f.angles[i] = 1.5707963267948966 + 0.01 * k - 0.001 * static_cast<double>(i);
   for (std::size_t i = 0; i < f.y.size(); ++i) f.y[i] = 0.1 * k + static_cast<double>(i);
   f.kappa_m = {1.0 * k, -1.0 * k};
   f.film_counts = {static_cast<std::int32_t>(k), -static_cast<std::int32_t>(k)};
@@ -166,6 +168,7 @@ TEST(UdpLink, HandshakeAndFramesBothWays) {
   EXPECT_EQ(got_hello.layout, kLayout);
   EXPECT_EQ(got_hello.period_ns, 2'000'000);
   EXPECT_EQ(answer.layout, kLayout);
+  EXPECT_EQ(answer.layout.n_links, 4);  // the handshake carries the angle samples per channel
   EXPECT_EQ(answer.period_ns, 2'000'000);
   EXPECT_EQ(answer.mode, 1u);
   EXPECT_EQ(server.counters().hellos, 1u);
@@ -176,6 +179,8 @@ TEST(UdpLink, HandshakeAndFramesBothWays) {
     ASSERT_TRUE(link.receive(f, mono_ns() + 2000 * kMs)) << k;
     EXPECT_EQ(f.sequence, k);
     EXPECT_EQ(f.y, sensor(k).y);
+    EXPECT_EQ(f.angles, sensor(k).angles);
+    EXPECT_EQ(f.ack_sequence, sensor(k).ack_sequence);
     EXPECT_EQ(f.film_counts, sensor(k).film_counts);
     ASSERT_TRUE(link.send(command(k)));
     CommandFrame c = make_command_frame(kLayout);
@@ -244,23 +249,30 @@ TEST(UdpLink, InvalidDatagramsAreCountedNotDelivered) {
   auto version = bytes_of(sensor(2));
   version[4] = 2;
   rig.send_to(client_port, version);
-  const RigLayout other{1, 3, 2, 1, true};
+  const RigLayout other{1, 3, 2, 1, 4, true};
   std::vector<std::uint8_t> wrong(sensor_packet_size(other));
-  encode_sensor(make_sensor_frame(other), other, wrong);
+  ASSERT_EQ(encode_sensor(make_sensor_frame(other), other, wrong), wrong.size());
   rig.send_to(client_port, wrong);
+  RigLayout links = kLayout;  // the session's layout but for the angle samples per channel
+  links.n_links = 5;
+  std::vector<std::uint8_t> wrong_links(sensor_packet_size(links));
+  ASSERT_EQ(encode_sensor(make_sensor_frame(links), links, wrong_links), wrong_links.size());
+  rig.send_to(client_port, wrong_links);
   rig.send_to(client_port, bytes_of(sensor(9)));
 
   SensorFrame f = make_sensor_frame(kLayout);
   ASSERT_TRUE(link.receive(f, mono_ns() + 2000 * kMs));
   EXPECT_EQ(f.sequence, 9u);
+  EXPECT_EQ(f.angles, sensor(9).angles);
+  EXPECT_EQ(f.ack_sequence, 108u);
   const LinkCounters& k = link.counters();
   EXPECT_EQ(k.bad_size, 1u);
   EXPECT_EQ(k.corrupt, 1u);
   EXPECT_EQ(k.bad_version, 1u);
-  EXPECT_EQ(k.bad_other, 1u);
-  EXPECT_EQ(k.rejected(), 4u);
+  EXPECT_EQ(k.bad_other, 2u);  // another layout, another n_links
+  EXPECT_EQ(k.rejected(), 5u);
   EXPECT_EQ(k.accepted, 1u);
-  EXPECT_EQ(k.received, 6u);  // the rig info, four rejected, one valid
+  EXPECT_EQ(k.received, 7u);  // the rig info, five rejected, one valid
 }
 
 TEST(UdpRigServer, GarbageIsRejectedNotDelivered) {

@@ -16,8 +16,9 @@
 ///   corrupt=P        one byte of a packet flipped (xor 0xFF at a random offset) with probability P
 ///   outage=T:D       the link is down (nothing sent or received) over [T, T + D)
 ///   stuck=T:D        the sensor readings freeze at their values of time T over [T, T + D)
-///   spike=T:A        the frame at the first sample at or after T has every angle-network reading, tip curvature
-///                    and film count offset by A (rad m, rad/m, counts: A, A, round(A * 100))
+///   spike=T:A        the frame at the first sample at or after T has every angle-network reading and tip curvature
+///                    offset by A (rad m, rad/m), and its film counts offset by A rad/m through the film's
+///                    sensitivity (round(A * film_counts_per_unit) counts)
 ///   saturate=T       from T on the motor driver saturates: it drives the current limit with the command's sign
 ///   seed=S           the faults' own random stream (default 1)
 /// Probabilities in [0, 1]; times >= 0; N >= 1.
@@ -105,10 +106,11 @@ class LinkFaults {
 };
 
 /// The frame-content layer (stuck sensor, spike). `apply` at the frame's time t (s). No allocation after the
-/// constructor (it sizes its copy of a frame for `layout`).
+/// constructor (it sizes its copy of a frame for `layout`). `film_counts_per_unit`: the films' sensitivity, ADC
+/// counts per rad/m of film curvature (the spike's offset of the film counts).
 class SensorFaults {
  public:
-  SensorFaults(const FaultSpec& spec, const RigLayout& layout);
+  SensorFaults(const FaultSpec& spec, const RigLayout& layout, double film_counts_per_unit = 100.0);
   void apply(double t, SensorFrame& f) noexcept;
   /// True when the motor driver is saturated at time t (FaultSpec::saturate_at).
   [[nodiscard]] bool motor_saturated(double t) const noexcept { return spec_.saturate_at >= 0.0 && t >= spec_.saturate_at; }
@@ -116,6 +118,7 @@ class SensorFaults {
 
  private:
   FaultSpec spec_;
+  double film_counts_per_unit_;
   SensorFrame frozen_;
   bool have_frozen_ = false, spiked_ = false;
   FaultCounters counters_;
