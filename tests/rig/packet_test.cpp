@@ -34,7 +34,8 @@ SensorFrame sample_sensor(const RigLayout& l, std::uint32_t seq) {
   f.flags = kSensorRigSafe | 0x80000000u;
   f.ack_sequence = seq - 3;  // wraps below 3
   // channel-major: theta samples then q samples, around pi/2 (at rest along +Z)
-  for (std::size_t i = 0; i < f.angles.size(); ++i) f.angles[i] = 1.5707963267948966 + 0.03 * static_cast<double>(i) - 0.1;
+  for (std::size_t i = 0; i < f.angles.size(); ++i)
+    f.angles[i] = 1.5707963267948966 + 0.03 * static_cast<double>(i) - 0.1;
   for (std::size_t i = 0; i < f.y.size(); ++i) f.y[i] = 0.01 * static_cast<double>(i) - 0.3;
   for (std::size_t i = 0; i < f.y_rate.size(); ++i) f.y_rate[i] = -1e-300 * static_cast<double>(i + 1);
   for (int c = 0; c < l.n_channels; ++c) {
@@ -602,7 +603,8 @@ TEST_F(Malformed, NaNAngle) {
   for (std::size_t k = 0; k < 6; ++k) {
     for (const std::uint64_t nan : {0x7FF8000000000000ull, 0xFFF8000000000001ull, 0x7FF0000000000001ull}) {
       Bytes b = good;
-      for (int j = 0; j < 8; ++j) b[24 + 20 + 8 * k + static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(nan >> (8 * j));
+      for (int j = 0; j < 8; ++j)
+        b[24 + 20 + 8 * k + static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(nan >> (8 * j));
       fix_crc(b);
       expect(b, DecodeStatus::kBadValue, "NaN angle " + std::to_string(k));
     }

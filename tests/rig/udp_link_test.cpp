@@ -31,7 +31,8 @@ SensorFrame sensor(std::uint32_t k) {
   f.sequence = k;
   f.timestamp_ns = 1000 * static_cast<std::int64_t>(k);
   f.ack_sequence = k == 0 ? 0 : k + 99;  // the command of the previous round (0: none applied yet)
-  for (std::size_t i = 0; i < f.angles.size(); ++i) f.angles[i] = 1.5707963267948966 + 0.01 * k - 0.001 * static_cast<double>(i);
+  for (std::size_t i = 0; i < f.angles.size(); ++i)
+    f.angles[i] = 1.5707963267948966 + 0.01 * k - 0.001 * static_cast<double>(i);
   for (std::size_t i = 0; i < f.y.size(); ++i) f.y[i] = 0.1 * k + static_cast<double>(i);
   f.kappa_m = {1.0 * k, -1.0 * k};
   f.film_counts = {static_cast<std::int32_t>(k), -static_cast<std::int32_t>(k)};
