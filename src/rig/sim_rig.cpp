@@ -16,12 +16,18 @@ namespace {
 
 constexpr std::int64_t kResendNs = 50'000'000;  // lockstep: the frame again every 50 ms while waiting
 
+// ADC counts per rad/m of film curvature about zero (the spike fault's film offset)
+double film_counts_per_unit(const Model& m) {
+  if (!m.is_chain) return 100.0;
+  return static_cast<double>(film_counts_of(m.chain.spec.film, 0.5) - film_counts_of(m.chain.spec.film, -0.5));
+}
+
 // The rig's end of the link as the run's command source (sim/command_source.hpp).
 class SimRigSource final : public CommandSource {
  public:
   SimRigSource(const Model& m, UdpRigServer& srv, const SimRigOptions& o, int period_steps, const LinkInfo& info)
       : srv_(srv), opts_(o), info_(info), layout_(rig_layout(m)), frame_(make_sensor_frame(layout_)),
-        cmd_(make_command_frame(layout_)), sfaults_(o.faults, layout_),
+        cmd_(make_command_frame(layout_)), sfaults_(o.faults, layout_, film_counts_per_unit(m)),
         period_ns_(std::llround(period_steps * m.spec.integrator.dt * 1e9)) {}
 
   void start() noexcept {
