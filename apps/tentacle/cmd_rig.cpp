@@ -20,9 +20,11 @@ namespace {
 // the scenario with its overrides, the rig's rules and the scenario's rules: every problem at once
 std::optional<ScenarioSpec> load_rig_scenario(const std::string& path, const std::vector<std::string>& sets,
                                               double rate, Diagnostics& diags, int& period_steps) {
-  ScenarioSpec spec = path.empty() ? parse_scenario(default_scenario_yaml(), sets, diags)
-                                   : load_scenario_file(path, sets, diags);
-  if (diags.ok()) period_steps = rig::prepare_rig_scenario(spec, rate, diags);
+  Diagnostics read;
+  ScenarioSpec spec = path.empty() ? parse_scenario(default_scenario_yaml(), sets, read)
+                                   : load_scenario_file(path, sets, read);
+  diags.append(read);
+  if (read.ok()) period_steps = rig::prepare_rig_scenario(spec, rate, diags);
   diags.append(validate(spec));
   return spec;
 }
@@ -43,7 +45,22 @@ bool report(const Diagnostics& diags, const std::string& what) {
 int rig_serve_command(const RigServeArgs& a) {
   Diagnostics diags;
   rig::SimRigOptions o;
-  if (!a.faults.empty()) rig::parse_faults(a.faults, o.faults, diags);
+  if (!a.faults.empty()) {
+    // the valid keys are checked against the mode too (every problem at once): a second parse keeps them
+    if (!rig::parse_faults(a.faults, o.faults, diags)) {
+      Diagnostics ignored;
+      std::string valid;
+      for (std::size_t b = 0; b <= a.faults.size();) {
+        const std::size_t e = std::min(a.faults.find(',', b), a.faults.size());
+        const std::string item = a.faults.substr(b, e - b);
+        rig::FaultSpec one;
+        Diagnostics d1;
+        if (rig::parse_faults(item, one, d1)) valid += (valid.empty() ? "" : ",") + item;
+        b = e + 1;
+      }
+      if (!valid.empty()) rig::parse_faults(valid, o.faults, ignored);
+    }
+  }
   if (a.port < 0 || a.port > 65535) diags.add("--port", std::to_string(a.port), "must be in 0..65535 (0: any free port)");
   // in lockstep the faults' clock is the simulated time, which stands still while the rig waits for a command
   if (a.lockstep && o.faults.delay > 0)

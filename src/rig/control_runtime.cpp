@@ -130,9 +130,12 @@ struct ControlRuntime::Impl {
           phase_of.push_back(static_cast<int>(&ph - m.phases.data()));
         }
     for (int ch = 0; ch < 2; ++ch) job_angles[ch] = Eigen::VectorXd::Zero(layout.n_links);
-    current_limit = m.is_chain ? m.chain.spec.motor.current_limit : 0.0;
-    if (m.spec.rig.current_limit > 0.0) current_limit = m.is_chain ? std::min(current_limit, m.spec.rig.current_limit)
-                                                                   : m.spec.rig.current_limit;
+    // the motor's limit, tightened by rig.current_limit; without a motor only rig.current_limit (the torque it
+    // would give through the motor spec's gearing bounds the command)
+    const bool motor = m.is_chain && m.chain.spec.actuator == ChainActuator::kTendonMotor;
+    current_limit = motor ? m.chain.spec.motor.current_limit : 0.0;
+    if (m.spec.rig.current_limit > 0.0)
+      current_limit = motor ? std::min(current_limit, m.spec.rig.current_limit) : m.spec.rig.current_limit;
     events.reserve(kMaxEvents);
     build_columns();
     designer = std::thread([this] { design_loop(); });
@@ -311,8 +314,10 @@ struct ControlRuntime::Impl {
             const auto up = static_cast<std::size_t>(m.chain.film_upper[static_cast<std::size_t>(f)]);
             const auto lo = static_cast<std::size_t>(m.chain.film_lower[static_cast<std::size_t>(f)]);
             const double from_angles = (frame.angles[up] - frame.angles[lo]) / m.chain.film_length;
-            const double measured =
-                film_curvature_from_counts(m.chain.spec.film, frame.film_counts[static_cast<std::size_t>(f)]);
+            const std::int32_t counts = frame.film_counts[static_cast<std::size_t>(f)];
+            const std::int32_t top = (std::int32_t{1} << (m.chain.spec.film.adc_bits - 1)) - 1;
+            if (counts >= top || counts <= -top - 1) continue;  // the converter clipped: not a stuck film
+            const double measured = film_curvature_from_counts(m.chain.spec.film, counts);
             disagree = std::max(disagree, std::abs(measured - from_angles));
           }
         const bool film_bad = disagree > rs.max_film_disagreement;

@@ -291,6 +291,7 @@ struct RigSpec {
   int stuck_frames = 25;              ///< frames in a row of a stuck sensor -> safe; 0 = off: rate readings
                                       ///< bit-identical while the angle samples move, or a film that disagrees with
                                       ///< the curvature its span's angle samples give by > max_film_disagreement
+                                      ///< (a film whose converter clipped is not compared)
   double max_film_disagreement = 0.5; ///< rad/m (a film's calibration, quantisation and lag stay well below)
   double max_reading_step = 0.05;     ///< |y_k - y_(k-1)| of an angle-network reading over one frame, rad m; 0 = off
   double max_curvature_step = 1.0;    ///< the same for tip and film curvatures, rad/m; 0 = off
