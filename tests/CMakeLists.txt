@@ -17,7 +17,12 @@ foreach(dir ${TENTACLE_TEST_DIRS})
         TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         TENTACLE_CLI="$<TARGET_FILE:tentacle>")
       add_dependencies(${exe} tentacle)
-      gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      if(layer STREQUAL "rig_realtime")
+        # on the wall clock: alone, so that the other tests' load does not miss its deadlines
+        gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+      else()
+        gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      endif()
     endif()
   endif()
 endforeach()

@@ -96,7 +96,8 @@ int rig_serve_command(const RigServeArgs& a) {
   }
   std::cerr << "tentacle rig serve: " << to_string(r.run.status) << " (" << r.run.message << "), t = " << r.run.t_end
             << " s; " << r.exchanges << " exchanges, " << r.missed << " without a fresh command, " << r.resent
-            << " frames re-sent, " << r.overruns << " overruns, " << r.rig_safe_periods << " periods rig-safe"
+            << " frames re-sent, " << r.overruns << " overruns, " << r.rig_safe_periods << " periods rig-safe, " << r.safe_commands
+            << " safe commands received"
             << (a.out_dir.empty() ? std::string() : "; wrote " + a.out_dir + "/") << "\n";
   if (r.run.status == RunStatus::kInterrupted && stop_signal() != 0) return interrupted_exit_code(stop_signal());
   return r.run.exit_code;

@@ -104,6 +104,7 @@ struct ControlRuntime::Impl {
   double current_limit = 0.0;
   std::array<std::int64_t, kSendSlots> send_ns{};
   std::array<std::uint32_t, kSendSlots> send_seq{};
+  std::array<std::array<double, 2>, kSendSlots> send_current{};  // the set-points sent, by command sequence
   TimingStats jitter, compute, rtt;
   std::vector<SafetyEvent> events;
   std::uint64_t events_dropped = 0;
@@ -334,8 +335,11 @@ struct ControlRuntime::Impl {
     if (m.is_chain && m.chain.spec.actuator == ChainActuator::kTendonMotor) {
       const double lim = m.chain.spec.motor.current_limit;
       bool sat = false;
-      for (int ch = 0; ch < layout.n_channels; ++ch)
-        sat = sat || (std::abs(frame.motor_current[ch]) >= 0.95 * lim && std::abs(cmd.current[ch]) < 0.8 * lim);
+      // against the set-point of the command this frame says the rig applied (a delayed frame shows an older one)
+      const std::size_t slot = frame.ack_sequence % kSendSlots;
+      const bool known = frame.ack_sequence != 0 && send_seq[slot] == frame.ack_sequence;
+      for (int ch = 0; ch < layout.n_channels && known; ++ch)
+        sat = sat || (std::abs(frame.motor_current[ch]) >= 0.95 * lim && std::abs(send_current[slot][ch]) < 0.8 * lim);
       saturated_count = sat ? saturated_count + 1 : 0;
       if (saturated_count >= 2) {
         cause = SafeCause::kMotorSaturated;
@@ -403,13 +407,17 @@ struct ControlRuntime::Impl {
     (void)fresh;
   }
 
+  // the safe state now; every cause is logged the first time it trips (also while already safe: what else went wrong)
   void enter_safe(double t, std::int64_t i, SafeCause c, double value) noexcept {
     good_streak = 0;
+    const auto bit = 1u << static_cast<unsigned>(c);
+    if (!safe || (causes_logged & bit) == 0) log_event(t, i, c, value);
+    causes_logged |= bit;
     if (safe) return;
     safe = true;
     hold_tau = last_tau;
-    log_event(t, i, c, value);
   }
+  unsigned causes_logged = 0;
 
   // ---- receiving ------------------------------------------------------------------------------------------
   // takes every frame that has arrived (real time: until `deadline`); the newest new one becomes `frame`
@@ -468,6 +476,7 @@ struct ControlRuntime::Impl {
     }
   }
   std::int64_t stale_age = 0;
+  int lag_count = 0;
 
   // the rig's plant stopped: its normal end (status unchanged), or a failure
   void rig_stopped(std::string& status, std::string& message) const {
@@ -767,7 +776,20 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
         round_trip = static_cast<double>(received_at - s.send_ns[slot]);
       s.record_rtt(received_at);
       s.reader.read(s.frame, t, k);
-      if (!out.lockstep) s.check_age(received_at, step_ns);
+      if (!out.lockstep) {
+        s.check_age(received_at, step_ns);
+        // a link that delays every frame: the rig's feedback lags the commands by more than K + 1 periods, K frames
+        // in a row (a constant delay from the start cannot show in the frames' age)
+        const int K = m.spec.rig.watchdog_periods;
+        if (std::isfinite(round_trip) && round_trip > static_cast<double>((K + 1) * s.period_ns)) {
+          if (++s.lag_count >= K) {
+            s.stale_seen = true;
+            s.stale_age = static_cast<std::int64_t>(round_trip);
+          }
+        } else if (std::isfinite(round_trip)) {
+          s.lag_count = 0;
+        }
+      }
     } else {
       ++s.missing;
     }
@@ -801,6 +823,7 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
     const std::size_t slot = s.cmd.sequence % kSendSlots;
     s.send_seq[slot] = s.cmd.sequence;
     s.send_ns[slot] = sent;
+    s.send_current[slot] = s.cmd.current;
     const std::int64_t comp = sent - c0;
     s.compute.record(comp);
     if (s.safe) ++out.safe_instants;
@@ -881,12 +904,12 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
       const std::int64_t due = t0 + k * step_ns;
       sleep_until_ns(due);
       const std::int64_t wake = monotonic_ns();
-      s.jitter.record(wake - due);
       const bool fresh = s.drain(wake, received_at) || i == 0;
       if ((s.frame.flags & kSensorPlantStopped) != 0) {
         s.rig_stopped(status, out.message);
         break;
       }
+      s.jitter.record(wake - due);
       process(i, fresh, wake - due, wake);
     }
   }

@@ -144,6 +144,7 @@ class SimRigSource final : public CommandSource {
     newest_cmd_ = cmd_.sequence;
     last_applied_ = cmd_.sequence;
     rig_safe_ = (cmd_.flags & kCommandSafe) != 0;
+    if (rig_safe_) ++out_.safe_commands;
     for (int ch = 0; ch < m.plant.n_channels; ++ch) tau[ch] = cmd_.torque[ch];
     for (std::size_t k = 0; k < pressure.size() && k < cmd_.pressure.size(); ++k) pressure[k] = cmd_.pressure[k];
   }
@@ -242,6 +243,7 @@ SimRigOutcome serve_sim_rig(const ScenarioSpec& spec, int period_steps, const Si
   out.resent = counted.resent;
   out.overruns = counted.overruns;
   out.rig_safe_periods = counted.rig_safe_periods;
+  out.safe_commands = counted.safe_commands;
   out.link = srv.counters();
   out.faults = srv.fault_counters();
   const FaultCounters& sf = source.sensor_faults().counters();

@@ -17,7 +17,9 @@
 ///      not depend on the wall clock);
 ///   2. the watchdog (rig.* of the scenario, scenario_spec.hpp RigSpec): no new valid frame for watchdog_periods
 ///      periods, a corrupt frame (the link rejected one), a frame out of order (older than the newest), a stale
-///      frame (real time: one already received), more than deadline_budget consecutive missed deadlines, a stuck
+///      frame (real time: one already received, one older than watchdog_periods periods by its one-way delay above
+///      the smallest seen, or feedback that lags the commands by more than watchdog_periods + 1 periods in
+///      watchdog_periods frames in a row: a delayed link), more than deadline_budget consecutive missed deadlines, a stuck
 ///      sensor (stuck_frames new frames with bit-identical readings while the angle samples change), a spike (a
 ///      reading that jumps by more than max_reading_step / max_curvature_step in one frame), a saturated motor (the
 ///      measured current at >= 95 % of its limit for two frames while the set-point is below 80 % of it), a design that

@@ -53,7 +53,8 @@ struct SimRigOutcome {
   std::uint64_t missed = 0;     ///< instants without a fresh command (held the last one)
   std::uint64_t resent = 0;     ///< lockstep: frames sent again while waiting
   std::uint64_t overruns = 0;   ///< real time: periods the plant finished after their deadline
-  std::uint64_t rig_safe_periods = 0;  ///< periods in the rig's own safe state
+  std::uint64_t rig_safe_periods = 0;  ///< periods in the safe state (the runtime's safe commands or the rig's own)
+  std::uint64_t safe_commands = 0;     ///< commands received with kCommandSafe
 };
 
 /// Compiles `spec` (InputError for bad input), binds the port (std::runtime_error naming it when in use), waits
