@@ -12,6 +12,9 @@ foreach(src ${bench_sources})
   target_compile_definitions(${name} PRIVATE TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# The rig runtime's per-period paths (codec, control_once, the law, loopback UDP): Google Benchmark, on tentacle_rig
+target_link_libraries(rig_path_benchmark PRIVATE tentacle_rig)
+
 # The fixed-rate loop of the rig runtime: period jitter and missed deadlines under enter_realtime (POSIX)
 add_executable(rig_loop_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/rig_loop_benchmark.cpp)
 target_link_libraries(rig_loop_benchmark PRIVATE tentacle_rig fmt::fmt)
