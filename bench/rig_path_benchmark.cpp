@@ -1,12 +1,14 @@
 // The rig runtime's per-period code paths (Google Benchmark), on the real code (rig/packet.hpp, rig/udp_link.hpp,
 // rig/control_runtime.hpp, rig/frame_mapping.hpp), for two scenarios:
 //   seq1        scenarios/paper/seq1.yaml (distributed plant, N = 96 nodes, angle network of 3 sensors, tip sensor,
-//               Theorem 1), with controller.timing = sampled at 1000 Hz (the scenario's dt = 1 ms; the rig needs a
-//               sampled law, rig/rig_scenario.hpp)
+//               Theorem 1), with controller.timing = sampled at 4000 Hz and integrator.dt = 0.25 ms (the rig needs
+//               a sampled law, rig/rig_scenario.hpp; at 1000 Hz the sampled loop of k2 = 8 is unstable and the
+//               data would diverge within the 100 steps below)
 //   experiment  scenarios/paper/experiment.yaml (vertebra chain: 24 vertebrae, 2 films, 2 segments, Theorem 2 film
 //               law, 1000 Hz as written)
 // The frames are the simulated rig's (sense_frame) from the scenario's data after 100 integrator steps.
 //   BM_EncodeSensor / BM_DecodeSensor / BM_EncodeCommand / BM_DecodeCommand   the codec; counter bytes = packet size
+//   BM_Crc32Sensor    crc32 over a sensor packet (its share of encode and decode)
 //   BM_ControlOnce    ControlRuntime::control_once: readings, watchdog checks, law, limits (the loop's sense +
 //                     control path). No phase design is ever taken by control_once, so the law is not
 //                     evaluated there (counter law_ran = 0: the command is the held one); see BM_ReadAndLaw.
@@ -77,7 +79,7 @@ const Setup& setup(Which w) {
   const std::string path = std::string(TENTACLE_SOURCE_DIR) +
                            (w == Which::kSeq1 ? "/scenarios/paper/seq1.yaml" : "/scenarios/paper/experiment.yaml");
   std::vector<std::string> overrides;
-  if (w == Which::kSeq1) overrides = {"controller.timing=sampled", "controller.rate_hz=1000"};
+  if (w == Which::kSeq1) overrides = {"controller.timing=sampled", "controller.rate_hz=4000", "integrator.dt=2.5e-4"};
   ScenarioSpec spec = load_scenario_file(path, overrides, diags);
   if (!diags.ok()) throw std::runtime_error(diags.to_string());
   auto s = std::make_unique<Setup>();
@@ -88,6 +90,7 @@ const Setup& setup(Which w) {
   s->layout = rig_layout(m);
   Data d = make_data(m);
   for (int k = 0; k < 100 && step(m, d) == RunStatus::kRunning; ++k) ++s->steps_done;
+  if (s->steps_done != 100) throw std::runtime_error(path + ": the run stopped before 100 steps");
   s->frame = make_sensor_frame(s->layout);
   sense_frame(m, d, s->frame);
   s->frame.sequence = 1;
@@ -164,6 +167,20 @@ void BM_DecodeCommand(benchmark::State& state, Which w) {
   }
   if (n == 0 || st != DecodeStatus::kOk) state.SkipWithError(to_string(st));
   state.counters["bytes"] = static_cast<double>(n);
+}
+
+// the CRC-32 over a sensor packet's bytes (the share of the checksum in encode and decode)
+void BM_Crc32Sensor(benchmark::State& state, Which w) {
+  const Setup& s = setup(w);
+  std::vector<std::uint8_t> buf(kMaxPacketSize);
+  const std::size_t n = encode_sensor(s.frame, s.layout, buf);
+  const std::span<const std::uint8_t> bytes(buf.data(), n - kCrcSize);
+  std::uint32_t crc = 0;
+  for (auto _ : state) {
+    crc = crc32(bytes);
+    benchmark::DoNotOptimize(crc);
+  }
+  state.counters["bytes"] = static_cast<double>(bytes.size());
 }
 
 // ---- one period's sense + control --------------------------------------------------------------------------
@@ -270,6 +287,8 @@ BENCHMARK_CAPTURE(BM_EncodeCommand, seq1, Which::kSeq1);
 BENCHMARK_CAPTURE(BM_EncodeCommand, experiment, Which::kExperiment);
 BENCHMARK_CAPTURE(BM_DecodeCommand, seq1, Which::kSeq1);
 BENCHMARK_CAPTURE(BM_DecodeCommand, experiment, Which::kExperiment);
+BENCHMARK_CAPTURE(BM_Crc32Sensor, seq1, Which::kSeq1);
+BENCHMARK_CAPTURE(BM_Crc32Sensor, experiment, Which::kExperiment);
 BENCHMARK_CAPTURE(BM_ControlOnce, seq1, Which::kSeq1);
 BENCHMARK_CAPTURE(BM_ControlOnce, experiment, Which::kExperiment);
 BENCHMARK_CAPTURE(BM_ReadAndLaw, seq1, Which::kSeq1);
