@@ -107,6 +107,7 @@ void layout_counters(benchmark::State& state, const RigLayout& l) {
   state.counters["sensors"] = l.n_sensors;
   state.counters["films"] = l.n_films;
   state.counters["segments"] = l.n_segments;
+  state.counters["tip"] = l.has_tip ? 1 : 0;
 }
 
 // ---- the codec --------------------------------------------------------------------------------------------
