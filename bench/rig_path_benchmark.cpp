@@ -10,8 +10,9 @@
 //   BM_EncodeSensor / BM_DecodeSensor / BM_EncodeCommand / BM_DecodeCommand   the codec; counter bytes = packet size
 //   BM_Crc32Sensor    crc32 over a sensor packet (its share of encode and decode)
 //   BM_ControlOnce    ControlRuntime::control_once: readings, watchdog checks, law, limits (the loop's sense +
-//                     control path). No phase design is ever taken by control_once, so the law is not
-//                     evaluated there (counter law_ran = 0: the command is the held one); see BM_ReadAndLaw.
+//                     control path; its first call, before the timed loop, designs the first phase)
+//   BM_PeriodPath     one whole period of the runtime's work on the wire: decode_sensor + control_once +
+//                     encode_command (what a period costs besides the wait and the socket calls)
 //   BM_ReadAndLaw     FrameReader::read + PhaseController::command of the first phase's design (design_phase from
 //                     the frame's angle samples, as the runtime designs it): the law's share of a period.
 //   BM_UdpRoundTrip   loopback UDP, one sensor frame and one command per iteration: UdpRigServer::send_sensor ->
@@ -193,9 +194,39 @@ void BM_ControlOnce(benchmark::State& state, Which w) {
   opts.ring_rows = 16;
   ControlRuntime rt(s.model, s.period_steps, link, opts);
   CommandFrame c = make_command_frame(s.layout);
+  rt.control_once(s.frame, c);  // designs the first phase (not timed)
   for (auto _ : state) {
     rt.control_once(s.frame, c);
     benchmark::DoNotOptimize(c.torque.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["safe"] = (c.flags & kCommandSafe) != 0 ? 1 : 0;
+  state.counters["tau0"] = c.torque[0];
+  layout_counters(state, s.layout);
+}
+
+void BM_PeriodPath(benchmark::State& state, Which w) {
+  const Setup& s = setup(w);
+  NullRigLink link;
+  RuntimeOptions opts;
+  opts.realtime_scheduling = false;
+  opts.ring_rows = 16;
+  ControlRuntime rt(s.model, s.period_steps, link, opts);
+  std::vector<std::uint8_t> in(sensor_packet_size(s.layout)), out(command_packet_size(s.layout));
+  if (encode_sensor(s.frame, s.layout, in) == 0) {
+    state.SkipWithError("encode_sensor failed");
+    return;
+  }
+  SensorFrame f = make_sensor_frame(s.layout);
+  CommandFrame c = make_command_frame(s.layout);
+  rt.control_once(s.frame, c);  // designs the first phase (not timed)
+  for (auto _ : state) {
+    if (decode_sensor(in, s.layout, f) != DecodeStatus::kOk) {
+      state.SkipWithError("decode_sensor failed");
+      return;
+    }
+    rt.control_once(f, c);
+    benchmark::DoNotOptimize(encode_command(c, s.layout, out));
     benchmark::ClobberMemory();
   }
   state.counters["safe"] = (c.flags & kCommandSafe) != 0 ? 1 : 0;
@@ -292,6 +323,8 @@ BENCHMARK_CAPTURE(BM_Crc32Sensor, seq1, Which::kSeq1);
 BENCHMARK_CAPTURE(BM_Crc32Sensor, experiment, Which::kExperiment);
 BENCHMARK_CAPTURE(BM_ControlOnce, seq1, Which::kSeq1);
 BENCHMARK_CAPTURE(BM_ControlOnce, experiment, Which::kExperiment);
+BENCHMARK_CAPTURE(BM_PeriodPath, seq1, Which::kSeq1);
+BENCHMARK_CAPTURE(BM_PeriodPath, experiment, Which::kExperiment);
 BENCHMARK_CAPTURE(BM_ReadAndLaw, seq1, Which::kSeq1);
 BENCHMARK_CAPTURE(BM_ReadAndLaw, experiment, Which::kExperiment);
 BENCHMARK_CAPTURE(BM_UdpRoundTrip, seq1, Which::kSeq1)->UseRealTime();

@@ -667,8 +667,12 @@ void ControlRuntime::control_once(const SensorFrame& f, CommandFrame& c) noexcep
   s.frame.angles = f.angles;
   s.frame.motor_current = f.motor_current;
   s.frame.flags = f.flags;
-  const int p = s.phase < 0 ? 0 : s.phase;
   s.reader.read(s.frame, 0.0, 0);
+  if (s.phase < 0) {  // the first call designs the first phase from this frame's angle samples (allocates, once)
+    s.phase = 0;
+    s.design_ok = design_phase(s.m, 0, s.reader.angles(), s.pc);
+  }
+  const int p = s.phase;
   SafeCause cause{};
   double value = 0;
   if (s.check(true, cause, value)) s.enter_safe(0.0, 0, cause, value);

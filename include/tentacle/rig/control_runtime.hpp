@@ -119,7 +119,8 @@ class ControlRuntime {
   /// the directory is refused (before connecting) or cannot be written.
   RuntimeOutcome run(const std::filesystem::path& out_dir);
   /// One period's sense + control work on a frame, as the loop does it (for benchmarks): readings, watchdog
-  /// checks, law, limits, the command filled. No allocation.
+  /// checks, the first phase's law, limits, the command filled. The first call designs the first phase from the
+  /// frame's angle samples (allocating); later calls allocate nothing. Not with run().
   void control_once(const SensorFrame& f, CommandFrame& c) noexcept;
 
  private:
