@@ -36,6 +36,30 @@ TEST(Experiment, ReachesOnePointFourThenMinusTwoPointTwoFiveOnTheRespectiveSenso
   EXPECT_NEAR(film(d, 1), d.chain.films[1].curvature, 1e-3);
 }
 
+TEST(Experiment, ReleasingTheMotorAfterTheLockRunsThrough) {
+  // the rig's default safe state after the lock phase: zero torque, segment 1 locked, segment 2 free under gravity.
+  // A joint of segment 2 sits at the stick/slip boundary (the force to hold it just above mu_s N, the kinetic friction
+  // too weak to keep it sliding); its active set used to cycle until the substep failed at t = 0.584 s
+  // ("did not converge even at the smallest substep"). Now the run goes through, the locked segment holds and the
+  // free one hangs still at the end, its joints stuck (a zero-torque equilibrium under gravity and friction).
+  const std::vector<std::string> o{"phases[0].duration=0.4", "phases[1].duration=0.1",
+                                   "phases[1].torque={kind: constant, value: [0, 0]}", "phases[2].duration=1.5",
+                                   "phases[2].controller.kind=none", "output.snapshots=[0.0]"};
+  const Model m = compile(load_repo_scenario("scenarios/paper/experiment.yaml", o));
+  Data d = make_data(m);
+  double film0_at_lock = 0.0;
+  run_all(m, d, [&](const Data& x) {
+    if (x.step == m.phases[2].first_step) film0_at_lock = film(x, 0);
+  });
+  ASSERT_EQ(d.status, RunStatus::kFinished) << d.message;
+  EXPECT_NEAR(film(d, 0), film0_at_lock, 0.05);  // segment 1 stays locked
+  EXPECT_LT(d.chain.v.cwiseAbs().maxCoeff(), 1e-3);  // at rest after 1.5 s
+  EXPECT_NEAR(d.chain.current[0], 0.0, 1e-12);    // the motor released
+  // what the tendons still carry is the pulley's friction holding them (at most its Coulomb torque through the cables)
+  const auto& cs = m.chain.spec;
+  EXPECT_LE(std::abs(applied_torque(m, d)[0]), cs.motor.coulomb_friction * cs.tendon.cable_radius / cs.motor.pulley_radius);
+}
+
 TEST(ChainAgainstDesignModel, StaticsWithALockedDistalSegmentUnderGravity) {
   // the design model (distributed, physical gravity, locked suffix whose weight acts on the free end) and the
   // rig chain under the same tip couple: the film reading of segment 1 agrees within the chain's first-order
