@@ -112,63 +112,57 @@ void layout_counters(benchmark::State& state, const RigLayout& l) {
 }
 
 // ---- the codec --------------------------------------------------------------------------------------------
-void BM_EncodeSensor(benchmark::State& state, Which w) {
-  const Setup& s = setup(w);
+// encode `frame` (encode_sensor or encode_command) into a packet buffer, timed
+template <class Frame, class Encode>
+void encode_bench(benchmark::State& state, const Frame& frame, const RigLayout& layout, Encode encode,
+                  std::size_t expected) {
   std::vector<std::uint8_t> buf(kMaxPacketSize);
   std::size_t n = 0;
   for (auto _ : state) {
-    n = encode_sensor(s.frame, s.layout, buf);
+    n = encode(frame, layout, std::span<std::uint8_t>(buf));
     benchmark::DoNotOptimize(buf.data());
     benchmark::ClobberMemory();
   }
-  if (n != sensor_packet_size(s.layout)) state.SkipWithError("encode_sensor failed");
+  if (n != expected) state.SkipWithError("encode failed");
   state.counters["bytes"] = static_cast<double>(n);
+}
+
+// decode the packet of `frame` into `into` (made for the layout), timed
+template <class Frame, class Encode, class Decode>
+void decode_bench(benchmark::State& state, const Frame& frame, Frame into, const RigLayout& layout, Encode encode,
+                  Decode decode) {
+  std::vector<std::uint8_t> buf(kMaxPacketSize);
+  const std::size_t n = encode(frame, layout, std::span<std::uint8_t>(buf));
+  const std::span<const std::uint8_t> packet(buf.data(), n);
+  DecodeStatus st = DecodeStatus::kOk;
+  for (auto _ : state) {
+    st = decode(packet, layout, into);
+    benchmark::DoNotOptimize(&into);
+    benchmark::ClobberMemory();
+  }
+  if (n == 0 || st != DecodeStatus::kOk) state.SkipWithError(to_string(st));
+  state.counters["bytes"] = static_cast<double>(n);
+}
+
+void BM_EncodeSensor(benchmark::State& state, Which w) {
+  const Setup& s = setup(w);
+  encode_bench(state, s.frame, s.layout, encode_sensor, sensor_packet_size(s.layout));
   layout_counters(state, s.layout);
 }
 
 void BM_DecodeSensor(benchmark::State& state, Which w) {
   const Setup& s = setup(w);
-  std::vector<std::uint8_t> buf(kMaxPacketSize);
-  const std::size_t n = encode_sensor(s.frame, s.layout, buf);
-  SensorFrame f = make_sensor_frame(s.layout);
-  const std::span<const std::uint8_t> packet(buf.data(), n);
-  DecodeStatus st = DecodeStatus::kOk;
-  for (auto _ : state) {
-    st = decode_sensor(packet, s.layout, f);
-    benchmark::DoNotOptimize(f.y.data());
-    benchmark::ClobberMemory();
-  }
-  if (n == 0 || st != DecodeStatus::kOk) state.SkipWithError(to_string(st));
-  state.counters["bytes"] = static_cast<double>(n);
+  decode_bench(state, s.frame, make_sensor_frame(s.layout), s.layout, encode_sensor, decode_sensor);
 }
 
 void BM_EncodeCommand(benchmark::State& state, Which w) {
   const Setup& s = setup(w);
-  std::vector<std::uint8_t> buf(kMaxPacketSize);
-  std::size_t n = 0;
-  for (auto _ : state) {
-    n = encode_command(s.command, s.layout, buf);
-    benchmark::DoNotOptimize(buf.data());
-    benchmark::ClobberMemory();
-  }
-  if (n != command_packet_size(s.layout)) state.SkipWithError("encode_command failed");
-  state.counters["bytes"] = static_cast<double>(n);
+  encode_bench(state, s.command, s.layout, encode_command, command_packet_size(s.layout));
 }
 
 void BM_DecodeCommand(benchmark::State& state, Which w) {
   const Setup& s = setup(w);
-  std::vector<std::uint8_t> buf(kMaxPacketSize);
-  const std::size_t n = encode_command(s.command, s.layout, buf);
-  CommandFrame c = make_command_frame(s.layout);
-  const std::span<const std::uint8_t> packet(buf.data(), n);
-  DecodeStatus st = DecodeStatus::kOk;
-  for (auto _ : state) {
-    st = decode_command(packet, s.layout, c);
-    benchmark::DoNotOptimize(c.torque.data());
-    benchmark::ClobberMemory();
-  }
-  if (n == 0 || st != DecodeStatus::kOk) state.SkipWithError(to_string(st));
-  state.counters["bytes"] = static_cast<double>(n);
+  decode_bench(state, s.command, make_command_frame(s.layout), s.layout, encode_command, decode_command);
 }
 
 // the CRC-32 over a sensor packet's bytes (the share of the checksum in encode and decode)

@@ -237,13 +237,9 @@ SimRigOutcome serve_sim_rig(const ScenarioSpec& spec, int period_steps, const Si
     out.run.exit_code = s.finished() ? 0 : 1;
     out.run.summary = s;
   }
-  const SimRigOutcome counted = source.out_;
-  out.exchanges = counted.exchanges;
-  out.missed = counted.missed;
-  out.resent = counted.resent;
-  out.overruns = counted.overruns;
-  out.rig_safe_periods = counted.rig_safe_periods;
-  out.safe_commands = counted.safe_commands;
+  SimRigOutcome counted = source.out_;  // the exchange counters; the run, the socket's and the faults' below
+  counted.run = std::move(out.run);
+  out = std::move(counted);
   out.link = srv.counters();
   out.faults = srv.fault_counters();
   const FaultCounters& sf = source.sensor_faults().counters();

@@ -43,6 +43,18 @@ bool wait_readable(int fd, std::int64_t deadline_ns) noexcept {
   }
 }
 
+// The next datagram (its full size, MSG_TRUNC: larger than `buf` means truncated) and its sender; -1 at the deadline.
+ssize_t receive_from(int fd, std::span<std::uint8_t> buf, sockaddr_in& from, std::int64_t deadline_ns) noexcept {
+  for (;;) {
+    socklen_t len = sizeof from;
+    const ssize_t r =
+        ::recvfrom(fd, buf.data(), buf.size(), MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &len);
+    if (r >= 0) return r;
+    if (errno == EINTR) continue;
+    if (!wait_readable(fd, deadline_ns)) return -1;
+  }
+}
+
 std::string errno_text(int e) { return std::strerror(e); }
 
 std::string endpoint_text(const LinkEndpoint& e) { return "udp://" + e.host + ":" + std::to_string(e.port); }
@@ -269,14 +281,8 @@ const FaultCounters& UdpRigServer::fault_counters() const noexcept { return faul
 bool UdpRigServer::wait_hello(LinkInfo& hello, std::int64_t deadline_ns) {
   for (;;) {
     sockaddr_in from{};
-    socklen_t len = sizeof from;
-    const ssize_t r = ::recvfrom(fd_, rx_.data(), rx_.size(), MSG_DONTWAIT | MSG_TRUNC,
-                                 reinterpret_cast<sockaddr*>(&from), &len);
-    if (r < 0) {
-      if (errno == EINTR) continue;
-      if (!wait_readable(fd_, deadline_ns)) return false;
-      continue;
-    }
+    const ssize_t r = receive_from(fd_, rx_, from, deadline_ns);
+    if (r < 0) return false;
     ++counters_.received;
     const auto size = static_cast<std::size_t>(r);
     LinkInfo info;
@@ -330,14 +336,8 @@ bool UdpRigServer::receive_command(CommandFrame& c, std::int64_t deadline_ns, st
                                    const LinkInfo* info) noexcept {
   for (;;) {
     sockaddr_in from{};
-    socklen_t len = sizeof from;
-    const ssize_t r = ::recvfrom(fd_, rx_.data(), rx_.size(), MSG_DONTWAIT | MSG_TRUNC,
-                                 reinterpret_cast<sockaddr*>(&from), &len);
-    if (r < 0) {
-      if (errno == EINTR) continue;
-      if (!wait_readable(fd_, deadline_ns)) return false;
-      continue;
-    }
+    const ssize_t r = receive_from(fd_, rx_, from, deadline_ns);
+    if (r < 0) return false;
     ++counters_.received;
     if (faults_->down(now_ns)) {
       faults_->count_rx_dropped();

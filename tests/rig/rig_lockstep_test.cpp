@@ -164,12 +164,21 @@ Lockstep run_fault(const TempDir& dir, const std::string& faults, const std::vec
   return run_lockstep(dir, experiment(), concat(experiment_sets("0.4", "0.1", "0.4"), extra), {"--faults", faults});
 }
 
-TEST(RigLockstepFaults, ASpikeTripsTheSafeStateAtTheFrameItArrivesIn) {
-  TempDir dir;
-  const Lockstep r = run_fault(dir, "spike=0.25:2", {"--set", "rig.safe_state=lock_all"});
+// a lockstep run with `faults` whose runtime must end safe (exit 1) with `cause` as its first event: that event
+nlohmann::json tripped(const TempDir& dir, const std::string& faults, const std::vector<std::string>& extra,
+                       const std::string& cause, Lockstep* run = nullptr) {
+  const Lockstep r = run_fault(dir, faults, extra);
   EXPECT_EQ(r.control.rc, 1) << r.control.err;
   const auto e = first_event(dir);
-  EXPECT_EQ(e["cause"], "sensor_spike");
+  EXPECT_EQ(e["cause"], cause);
+  if (run != nullptr) *run = r;
+  return e;
+}
+
+TEST(RigLockstepFaults, ASpikeTripsTheSafeStateAtTheFrameItArrivesIn) {
+  TempDir dir;
+  Lockstep r;
+  const auto e = tripped(dir, "spike=0.25:2", {"--set", "rig.safe_state=lock_all"}, "sensor_spike", &r);
   EXPECT_DOUBLE_EQ(e["t"].get<double>(), 0.25);  // the spiked frame's own instant: the same period
   EXPECT_NEAR(std::abs(e["value"].get<double>()), 2.0, 0.1);  // the jump of the film reading (> 1 rad/m), rad/m
   expect_safe_from(dir, 0.25, "lock_all");
@@ -190,12 +199,8 @@ TEST(RigLockstepFaults, ASpikeTripsTheSafeStateAtTheFrameItArrivesIn) {
 
 TEST(RigLockstepFaults, AStuckFilmIsCaughtByItsDisagreementWithTheAngleSamples) {
   TempDir dir;
-  const Lockstep r = run_fault(dir, "stuck=0.05:0.5", {"--set", "rig.stuck_frames=2", "--set",
-                                                       "rig.max_film_disagreement=0.05", "--set",
-                                                       "rig.safe_state=lock_all"});
-  EXPECT_EQ(r.control.rc, 1) << r.control.err;
-  const auto e = first_event(dir);
-  EXPECT_EQ(e["cause"], "stuck_sensor");
+  const auto e = tripped(dir, "stuck=0.05:0.5", {"--set", "rig.stuck_frames=2", "--set", "rig.max_film_disagreement=0.05",
+                                                 "--set", "rig.safe_state=lock_all"}, "stuck_sensor");
   const double t = e["t"].get<double>();
   EXPECT_GE(t, 0.05);
   EXPECT_LE(t, 0.1);  // film 1 moves at about 5 rad/m/s then: 0.05 rad/m within a few periods
@@ -205,10 +210,7 @@ TEST(RigLockstepFaults, AStuckFilmIsCaughtByItsDisagreementWithTheAngleSamples) 
 
 TEST(RigLockstepFaults, ASaturatingMotorIsCaughtWithinTheCurrentLoopsRiseTime) {
   TempDir dir;
-  const Lockstep r = run_fault(dir, "saturate=0.3", {"--set", "rig.safe_state=lock_all"});
-  EXPECT_EQ(r.control.rc, 1) << r.control.err;
-  const auto e = first_event(dir);
-  EXPECT_EQ(e["cause"], "motor_saturated");
+  const auto e = tripped(dir, "saturate=0.3", {"--set", "rig.safe_state=lock_all"}, "motor_saturated");
   const double t = e["t"].get<double>();
   EXPECT_GE(t, 0.3);
   EXPECT_LE(t, 0.304);  // 95 % of the limit (3 tau_e = 1.5 ms) seen in two frames
@@ -218,10 +220,8 @@ TEST(RigLockstepFaults, ASaturatingMotorIsCaughtWithinTheCurrentLoopsRiseTime) {
 
 TEST(RigLockstepFaults, ACorruptFrameIsRejectedCountedAndTripsTheSafeState) {
   TempDir dir;
-  const Lockstep r = run_fault(dir, "corrupt=0.01,seed=3", {"--set", "rig.safe_state=lock_all"});
-  EXPECT_EQ(r.control.rc, 1) << r.control.err;
-  const auto e = first_event(dir);
-  EXPECT_EQ(e["cause"], "corrupt_frame");
+  Lockstep r;
+  const auto e = tripped(dir, "corrupt=0.01,seed=3", {"--set", "rig.safe_state=lock_all"}, "corrupt_frame", &r);
   const auto s = read_json(dir / "ctl/summary.json");
   EXPECT_GE(s["packets"]["corrupt"].get<int>(), 1);
   EXPECT_EQ(s["link"]["corrupt"], s["packets"]["corrupt"]);
@@ -234,9 +234,8 @@ TEST(RigLockstepFaults, ZeroCurrentSafeStateLetsTheRigRelaxWithoutFailing) {
   // the default safe state on the chain: zero motor current, segment 1 still locked in step 2 (the chain's
   // friction active set cycled here until issue 10's fix: the plant must survive its own safe state)
   TempDir dir;
-  const Lockstep r = run_fault(dir, "spike=0.45:2", {});
-  EXPECT_EQ(r.control.rc, 1) << r.control.err;
-  EXPECT_EQ(first_event(dir)["cause"], "sensor_spike");
+  Lockstep r;
+  tripped(dir, "spike=0.45:2", {}, "sensor_spike", &r);
   EXPECT_EQ(r.serve_rc, 0) << r.serve_err;  // the plant ran to the end
   EXPECT_EQ(read_json(dir / "rig/summary.json")["status"], "ok");
   expect_safe_from(dir, 0.45, "zero_current");

@@ -102,34 +102,35 @@ TEST(RigRealtime, AnOutageTripsTheWatchdogAfterItsPeriods) {
   EXPECT_LT(e["t"].get<double>(), 0.4);
 }
 
-TEST(RigRealtime, DroppedFramesTripTheWatchdog) {
+// a link fault, the cause it must trip, and the packet counters that must show it (their sum > 0)
+struct LinkFault {
+  const char* name;
+  const char* faults;
+  const char* cause;
+  std::vector<const char*> counters;
+};
+
+class RigRealtimeLinkFault : public testing::TestWithParam<LinkFault> {};
+
+TEST_P(RigRealtimeLinkFault, IsCountedAndTripsTheSafeState) {
+  const LinkFault& f = GetParam();
   TempDir dir;
-  const Realtime r = run_realtime(dir, "drop=0.5,seed=2");
-  expect_valid_and_safe_after_trip(dir, r, "no_frame");
-  EXPECT_GT(r.summary["packets"]["lost"].get<long>(), 0);
+  const Realtime r = run_realtime(dir, f.faults);
+  expect_valid_and_safe_after_trip(dir, r, f.cause);
+  long seen = 0;
+  for (const char* c : f.counters) seen += r.summary["packets"][c].get<long>();
+  EXPECT_GT(seen, 0) << r.summary["packets"].dump();
 }
 
-TEST(RigRealtime, ADuplicatedFrameIsStale) {
-  TempDir dir;
-  const Realtime r = run_realtime(dir, "dup=0.05,seed=4");
-  expect_valid_and_safe_after_trip(dir, r, "stale_frame");
-  EXPECT_GT(r.summary["packets"]["duplicated"].get<long>(), 0);
-}
-
-TEST(RigRealtime, AReorderedFrameIsOutOfOrder) {
-  TempDir dir;
-  // a frame held back past the next one arrives within the same period: the newer is taken, the older refused
-  const Realtime r = run_realtime(dir, "reorder=0.05,seed=5");
-  expect_valid_and_safe_after_trip(dir, r, "out_of_order_frame");
-  EXPECT_GT(r.summary["packets"]["reordered"].get<long>() + r.summary["packets"]["late"].get<long>(), 0);
-}
-
-TEST(RigRealtime, ACorruptFrameIsRejectedAndTrips) {
-  TempDir dir;
-  const Realtime r = run_realtime(dir, "corrupt=0.02,seed=6");
-  expect_valid_and_safe_after_trip(dir, r, "corrupt_frame");
-  EXPECT_GT(r.summary["packets"]["corrupt"].get<long>(), 0);
-}
+INSTANTIATE_TEST_SUITE_P(
+    Faults, RigRealtimeLinkFault,
+    testing::Values(LinkFault{"drop", "drop=0.5,seed=2", "no_frame", {"lost"}},
+                    LinkFault{"duplicate", "dup=0.05,seed=4", "stale_frame", {"duplicated"}},
+                    // a frame held back past the next one arrives within the same period: the newer is taken, the
+                    // older refused
+                    LinkFault{"reorder", "reorder=0.05,seed=5", "out_of_order_frame", {"reordered", "late"}},
+                    LinkFault{"corrupt", "corrupt=0.02,seed=6", "corrupt_frame", {"corrupt"}}),
+    [](const testing::TestParamInfo<LinkFault>& i) { return std::string(i.param.name); });
 
 TEST(RigRealtime, ADelayedLinkIsStale) {
   TempDir dir;
