@@ -130,7 +130,11 @@ struct ControlRuntime::Impl {
           steps.push_back(k);
           phase_of.push_back(static_cast<int>(&ph - m.phases.data()));
         }
-    for (int ch = 0; ch < 2; ++ch) job_angles[ch] = Eigen::VectorXd::Zero(layout.n_links);
+    for (int ch = 0; ch < 2; ++ch) job_angles[ch] = queued_angles[ch] = Eigen::VectorXd::Zero(layout.n_links);
+    safe_pressure.assign(static_cast<std::size_t>(layout.n_segments), 0.0);
+    // before the first command, the first phase's pressures (what a safe command then holds)
+    if (m.is_chain && !m.phases.empty())
+      for (std::size_t k = 0; k < cmd.pressure.size(); ++k) cmd.pressure[k] = m.phases[0].pressures[k];
     // the motor's limit, tightened by rig.current_limit; without a motor only rig.current_limit (the torque it
     // would give through the motor spec's gearing bounds the command)
     const bool motor = m.is_chain && m.chain.spec.actuator == ChainActuator::kTendonMotor;
@@ -196,21 +200,38 @@ struct ControlRuntime::Impl {
       job_seq.wait(seen);
       seen = job_seq.load();
       if (quit) return;
-      const bool ok = design_phase(m, job_phase, job_angles, designed);
+      bool ok = false;
+      try {  // a design that throws (bad_alloc under a memlock limit) is a failed design, not a terminate
+        ok = design_phase(m, job_phase, job_angles, designed);
+      } catch (...) {
+        ok = false;
+      }
       job_ok.store(ok);
       done_seq.store(seen, std::memory_order_release);
       done_seq.notify_one();
     }
   }
 
-  // hands phase p's design to the worker (the angles copied into preallocated vectors: no allocation)
+  // hands phase p's design to the worker (the angles copied into preallocated vectors: no allocation); while the
+  // worker still designs an earlier phase (a phase shorter than a design, in real time) the request waits in
+  // `queued` and is posted when the worker is idle (it never reads angles being written)
   void request_design(int p) {
+    if (design_pending) {
+      for (int ch = 0; ch < layout.n_channels; ++ch) queued_angles[ch] = reader.angles()[ch];
+      queued_phase = p;
+      return;
+    }
     for (int ch = 0; ch < layout.n_channels; ++ch) job_angles[ch] = reader.angles()[ch];
+    post(p);
+  }
+  void post(int p) {
     job_phase = p;
     design_pending = true;
     job_seq.fetch_add(1, std::memory_order_release);
     job_seq.notify_one();
   }
+  std::array<Eigen::VectorXd, 2> queued_angles;
+  int queued_phase = -1;
 
   // the design is ready: swap it in (the old controller is released by the worker's next design)
   bool take_design(bool wait) {
@@ -225,6 +246,14 @@ struct ControlRuntime::Impl {
     } else if (done_seq.load(std::memory_order_acquire) != want) {
       return false;
     }
+    if (queued_phase >= 0) {  // that design is of a phase already over: the queued one instead
+      std::swap(job_angles, queued_angles);  // the worker is idle; same sizes: no allocation
+      const int p = queued_phase;
+      queued_phase = -1;
+      post(p);
+      return take_design(wait);
+    }
+    // the rate limit goes on from the law's last command, as in the simulation (sim/simulation.cpp begin_phase)
     designed.reset(pc.last());
     std::swap(pc, designed);
     design_ok = job_ok.load();
@@ -271,23 +300,27 @@ struct ControlRuntime::Impl {
       }
       return false;
     }
-    if ((frame.flags & kSensorRigSafe) != 0 && !safe) {  // the rig's own watchdog (not the echo of ours)
+    // the rig's own safe state: not the echo of ours (a frame acknowledging a command older than the first one
+    // sent after a resume still shows the safe state that command carried)
+    if ((frame.flags & kSensorRigSafe) != 0 && !safe && !seq_before(frame.ack_sequence, resume_seq)) {
       cause = SafeCause::kRigSafe;
       value = 1;
       return true;
     }
     if (have_previous) {
-      // spikes: a reading that jumps by more than the bound in one frame
+      // spikes: a reading that jumps by more than the bound in one frame (times the frames between the two compared:
+      // a lost frame doubles what a reading may move)
+      const double gap = std::max<double>(1.0, static_cast<double>(seq_distance(previous.sequence, frame.sequence)));
       if (rs.max_reading_step > 0)
         for (std::size_t i = 0; i < frame.y.size(); ++i)
-          if (std::abs(frame.y[i] - previous.y[i]) > rs.max_reading_step) {
+          if (std::abs(frame.y[i] - previous.y[i]) > gap * rs.max_reading_step) {
             cause = SafeCause::kSpike;
             value = frame.y[i] - previous.y[i];
             return true;
           }
       if (rs.max_curvature_step > 0) {
         for (int ch = 0; ch < layout.n_channels && layout.has_tip; ++ch)
-          if (std::abs(frame.kappa_m[ch] - previous.kappa_m[ch]) > rs.max_curvature_step) {
+          if (std::abs(frame.kappa_m[ch] - previous.kappa_m[ch]) > gap * rs.max_curvature_step) {
             cause = SafeCause::kSpike;
             value = frame.kappa_m[ch] - previous.kappa_m[ch];
             return true;
@@ -296,7 +329,7 @@ struct ControlRuntime::Impl {
           const ChainThickFilmSpec& film = m.chain.spec.film;
           const double jump = film_curvature_from_counts(film, frame.film_counts[static_cast<std::size_t>(f)]) -
                               film_curvature_from_counts(film, previous.film_counts[static_cast<std::size_t>(f)]);
-          if (std::abs(jump) > rs.max_curvature_step) {
+          if (std::abs(jump) > gap * rs.max_curvature_step) {
             cause = SafeCause::kSpike;
             value = jump;
             return true;
@@ -355,7 +388,7 @@ struct ControlRuntime::Impl {
     const PhaseModel& ph = m.phases[static_cast<std::size_t>(p)];
     const ControllerSpec& c = ph.spec.controller;
     Channels tau = last_tau;
-    bool failed = false;
+    bool failed = false, clamped = false;
     if (!safe) {
       if (c.kind == ControllerKind::kNone) {
         if (ph.spec.torque.kind != TorqueScheduleSpec::Kind::kHold)
@@ -372,8 +405,9 @@ struct ControlRuntime::Impl {
       }
     }
     for (std::size_t k = 0; k < cmd.pressure.size(); ++k) cmd.pressure[k] = ph.pressures[k];
-    if (safe) {
+    if (safe) {  // the brakes as they were at the trip (lock_all: all locked), whatever the schedule says next
       const RigSpec::SafeState s = m.spec.rig.safe_state;
+      for (std::size_t k = 0; k < cmd.pressure.size(); ++k) cmd.pressure[k] = safe_pressure[k];
       if (s == RigSpec::SafeState::kHoldTorque) {
         tau = hold_tau;
       } else {
@@ -387,10 +421,11 @@ struct ControlRuntime::Impl {
       if (ch >= layout.n_channels) tau[ch] = 0.0;
       double cur = 0.0;
       if (m.is_chain && m.chain.spec.actuator == ChainActuator::kTendonMotor) {
-        cur = motor_current_command(m.chain, tau[ch]);
-        if (std::abs(cur) > current_limit) {
+        cur = motor_current_command(m.chain, tau[ch]);  // clamped to the motor's limit, as the drive does
+        if (std::abs(cur) > current_limit) {            // a tighter rig.current_limit: the torque follows
           cur = std::copysign(current_limit, cur);
           tau[ch] = motor_torque_of_current(m.chain, cur);
+          clamped = true;
         }
       } else if (current_limit > 0.0 && m.is_chain) {  // no motor: rig.current_limit bounds the equivalent torque
         const double tmax = motor_torque_of_current(m.chain, current_limit);
@@ -400,6 +435,7 @@ struct ControlRuntime::Impl {
     }
     if (m.is_chain)
       for (double& pr : cmd.pressure) pr = std::clamp(pr, 0.0, m.spec.plant.chain.pneumatic.max_pressure);
+    if (clamped && !safe) pc.reset(tau);  // the rate limit goes on from what was sent
     cmd.torque = tau;
     last_tau = tau;
     cmd.flags = safe ? kCommandSafe : 0u;
@@ -416,7 +452,18 @@ struct ControlRuntime::Impl {
     if (safe) return;
     safe = true;
     hold_tau = last_tau;
+    for (std::size_t k = 0; k < safe_pressure.size(); ++k) safe_pressure[k] = cmd.pressure[k];  // the brakes as they were
   }
+  // back to the law: its rate limit starts from the command last sent (the safe one), and the rig's safe flag
+  // counts again from the first command sent now
+  void resume() noexcept {
+    safe = false;
+    good_streak = 0;
+    pc.reset(last_tau);
+    resume_seq = cmd.sequence + 1;
+  }
+  std::vector<double> safe_pressure;  // the pressures sent when the safe state began (n_segments)
+  std::uint32_t resume_seq = 0;
   unsigned causes_logged = 0;
 
   // ---- receiving ------------------------------------------------------------------------------------------
@@ -461,10 +508,14 @@ struct ControlRuntime::Impl {
   // real time: a frame's age is its one-way delay (receive time minus the rig's timestamp) above the smallest seen
   // (the clocks' offset); older than watchdog_periods periods: stale
   bool have_offset = false;
-  std::int64_t min_offset = 0;
+  std::int64_t min_offset = 0, offset_stamp = 0;
   void check_age(std::int64_t received_at, std::int64_t step_ns) noexcept {
     (void)step_ns;
     const std::int64_t off = received_at - frame.timestamp_ns;
+    // the smallest offset seen, leaking upwards by 200 ppm of the time between frames: two clocks that drift apart
+    // (a rig's oscillator) are followed, a frame that arrives later than the others is not
+    if (have_offset) min_offset += (frame.timestamp_ns - offset_stamp) / 5000;
+    offset_stamp = frame.timestamp_ns;
     if (!have_offset || off < min_offset) {
       min_offset = off;
       have_offset = true;
@@ -566,6 +617,7 @@ struct ControlRuntime::Impl {
       for (;;) {
         std::uint32_t r = 0;
         bool any = false;
+        const bool done_before = writer_done.load();
         while (filled->pop(r)) {
           any = true;
           const double* row = pool.data() + static_cast<std::size_t>(r) * width;
@@ -591,11 +643,7 @@ struct ControlRuntime::Impl {
           }
         }
         if (!any) {
-          if (writer_done.load()) {
-            if (!filled->pop(r)) break;
-            filled->push(r);  // one more arrived: go round again (single producer has stopped)
-            continue;
-          }
+          if (done_before) break;  // the producer had stopped before this empty pass: nothing more comes
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
       }
@@ -746,9 +794,20 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
       have_first = s.drain(std::min(give_up, monotonic_ns() + 20'000'000), received_at);
   }
   std::string status = "ok";
-  if (!have_first) {
+  bool interrupted = false;
+  if (!have_first && s.opts.stop != nullptr && s.opts.stop->load()) {
+    interrupted = true;  // before the first frame: the safe command all the same (below)
+  } else if (!have_first) {
     out.message = "no sensor frame within " + format_number(s.opts.connect_timeout) + " s of the handshake";
     status = "link_failed";
+  } else if (!out.lockstep && s.frame.timestamp_ns > 1'000'000'000) {
+    // in real time the runtime's schedule starts with the rig's: a rig already 1 s into its run was not started
+    // for this runtime (its plant would be mid-run while the runtime begins with phase 0)
+    out.message = "the rig's first frame is at rig time " +
+                  format_number(static_cast<double>(s.frame.timestamp_ns) * 1e-9) +
+                  " s: it is mid-run (restart the rig for this runtime)";
+    status = "link_failed";
+    have_first = false;
   }
   s.stale_seen = s.out_of_order_seen = false;
   s.rejected_seen = s.link.counters().rejected();
@@ -762,7 +821,6 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
   }
   // ---- the loop ----
   const std::int64_t t0 = monotonic_ns();
-  bool interrupted = false;
   std::int64_t i = 0;
   const auto n = static_cast<std::int64_t>(s.steps.size());
   const std::int64_t step_ns = s.period_ns / s.period_steps;
@@ -810,8 +868,7 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
       s.enter_safe(t, idx, cause, value);
     } else if (s.safe && m.spec.rig.recovery == RigSpec::Recovery::kResume && fresh && s.design_ok) {
       if (++s.good_streak >= m.spec.rig.recovery_periods) {
-        s.safe = false;
-        s.good_streak = 0;
+        s.resume();
         s.log_event(t, idx, SafeCause::kResumed, 0);
       }
     }
@@ -923,9 +980,13 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
     status = "interrupted";
     out.message = "interrupted at t = " + format_number(out.t_end) + " s: the safe command was sent";
   }
-  if (have_first) {
+  if (have_first || interrupted) {  // the handshake succeeded: leave the rig with the safe (or final) command
     const bool was_safe = s.safe;
-    if (interrupted || !out.lockstep) {  // leave the rig safe (real time, or stopped early)
+    if (interrupted || !out.lockstep) {  // leave the rig safe (real time, or stopped early), brakes as they are
+      if (!s.safe) {
+        s.hold_tau = s.last_tau;
+        for (std::size_t k = 0; k < s.safe_pressure.size(); ++k) s.safe_pressure[k] = s.cmd.pressure[k];
+      }
       s.safe = true;
       s.command(i, out.t_end, std::max(s.phase, 0), false, false);
     }

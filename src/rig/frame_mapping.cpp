@@ -84,7 +84,13 @@ const Readings& FrameReader::read(const SensorFrame& f, double t, std::int64_t s
     const ChainThickFilmSpec& film = m.chain.spec.film;
     for (std::size_t k = 0; k < film_now_.size(); ++k) film_now_[k] = film_curvature_from_counts(film, f.film_counts[k]);
     if (step % film_period_steps_ == 0 && step != film_last_step_) {
-      rate_.update(layout_.n_films, film_now_.data(), r_.film_kappa.data(), r_.film_kappa_rate.data());
+      // one film period since the last sample (the simulation's update, bit for bit), or a gap: frames were lost
+      const std::int64_t gap = film_last_step_ < 0 ? film_period_steps_ : step - film_last_step_;
+      if (gap == film_period_steps_)
+        rate_.update(layout_.n_films, film_now_.data(), r_.film_kappa.data(), r_.film_kappa_rate.data());
+      else
+        rate_.update(layout_.n_films, film_now_.data(), r_.film_kappa.data(), r_.film_kappa_rate.data(),
+                     static_cast<double>(gap) * m.spec.integrator.dt);
       film_last_step_ = step;
     }
   }

@@ -60,6 +60,13 @@ int prepare_rig_scenario(ScenarioSpec& spec, double rate_hz, Diagnostics& diags)
                   " s: 1/(rate dt) = " + format_number(steps) + ")");
     return 0;
   }
+  const bool motor = spec.plant.kind == PlantKind::kChain && spec.plant.chain.actuator == ChainActuator::kTendonMotor;
+  if (spec.rig.current_limit > 0.0 && !motor)
+    diags.add_warning("rig.current_limit", format_number(spec.rig.current_limit),
+                      spec.plant.kind == PlantKind::kChain
+                          ? "no motor (plant.chain.actuator is not tendon_motor): it bounds the torque through the "
+                            "motor spec's gearing, and the commands' current set-points stay 0"
+                          : "the distributed plant has no motor: ignored");
   const double film_rate = spec.sensors.film.sampling.rate_hz;
   const double film_steps = film_rate > 0.0 ? std::max(1.0, std::round(1.0 / (film_rate * dt))) : 1.0;
   if (spec.plant.kind == PlantKind::kChain && film_steps < whole)

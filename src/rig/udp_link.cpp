@@ -349,19 +349,32 @@ bool UdpRigServer::receive_command(CommandFrame& c, std::int64_t deadline_ns, st
       continue;
     }
     const std::span<const std::uint8_t> in(rx_.data(), size);
-    const DecodeStatus s = decode_command(in, layout_, c);
-    if (s == DecodeStatus::kOk) {
+    const bool from_peer = have_peer_ && std::memcmp(peer_.data(), &from, sizeof from) == 0;
+    LinkInfo hello;
+    if (decode_info(in, PacketType::kHello, hello) == DecodeStatus::kOk) {
+      // a runtime (re)started: it becomes the peer only with the rig's own layout and period (it gets the rig's
+      // answer either way, to name the difference)
+      ++counters_.hellos;
+      const bool match = info == nullptr || (hello.layout == info->layout && hello.period_ns == info->period_ns);
+      if (match) {
+        std::memcpy(peer_.data(), &from, sizeof from);
+        have_peer_ = true;
+      }
+      if (info != nullptr) {
+        const auto saved = peer_;
+        std::memcpy(peer_.data(), &from, sizeof from);
+        send_info(*info);
+        if (!match) peer_ = saved;
+      }
+      continue;
+    }
+    if (!from_peer) {  // only the runtime of the handshake commands the rig
+      ++counters_.rejected;
+      continue;
+    }
+    if (decode_command(in, layout_, c) == DecodeStatus::kOk) {
       ++counters_.commands;
       return true;
-    }
-    LinkInfo hello;
-    if (s == DecodeStatus::kBadType && decode_info(in, PacketType::kHello, hello) == DecodeStatus::kOk) {
-      // the runtime (re)started: it is the peer now
-      ++counters_.hellos;
-      std::memcpy(peer_.data(), &from, sizeof from);
-      have_peer_ = true;
-      if (info != nullptr) send_info(*info);
-      continue;
     }
     ++counters_.rejected;
   }

@@ -241,6 +241,43 @@ TEST(RigLockstepFaults, ZeroCurrentSafeStateLetsTheRigRelaxWithoutFailing) {
   expect_safe_from(dir, 0.45, "zero_current");
 }
 
+TEST(RigLockstepFaults, ResumingKeepsTheRateLimitAndDoesNotFlap) {
+  // recovery = resume: the law comes back 10 instants after the spike, its first commands rate-limited from the
+  // safe command (0), and the rig's safe flag (the echo of the safe commands) does not trip it again
+  TempDir dir;
+  const double rate = 100.0;  // N m/s: 0.1 N m per 1 ms period
+  tripped(dir, "spike=0.2:5", {"--set", "controller.torque_rate_limit=100", "--set", "rig.recovery=resume"},
+          "sensor_spike");
+  const auto s = read_json(dir / "ctl/summary.json");
+  ASSERT_EQ(s["safety"]["events"].size(), 2u) << s["safety"].dump(2);
+  EXPECT_EQ(s["safety"]["events"][1]["cause"], "resumed");
+  const Csv ctl = read_csv(dir / "ctl/timeseries.csv");
+  const auto col = static_cast<std::size_t>(ctl.column("tau_cmd_theta"));
+  double worst = 0.0;
+  for (std::size_t j = 1; j < ctl.rows.size(); ++j) {
+    if (number(ctl.rows[j][static_cast<std::size_t>(ctl.column("safe"))]) != 0.0) continue;  // the safe command: 0 at once
+    worst = std::max(worst, std::abs(number(ctl.rows[j][col]) - number(ctl.rows[j - 1][col])));
+  }
+  EXPECT_LE(worst, rate * 1e-3 * (1 + 1e-12));
+  EXPECT_EQ(s["status"], "safe");  // it passed through the safe state
+}
+
+TEST(RigLockstepFaults, TheBrakesHoldWhatTheyHeldWhenTheSafeStateBegan) {
+  // zero_current trips at 0.3 s in step 1 (segment 1 free, segment 2 locked); the schedule would lock segment 1 at
+  // 0.4 s and release segment 2 at 0.5 s: the safe commands keep the pressures of the trip instead
+  TempDir dir;
+  tripped(dir, "spike=0.3:2", {}, "sensor_spike");
+  const Csv ctl = read_csv(dir / "ctl/timeseries.csv");
+  std::size_t after = 0;
+  for (const auto& row : ctl.rows) {
+    if (number(row[0]) < 0.3 - 1e-12) continue;
+    ++after;
+    EXPECT_EQ(number(row[static_cast<std::size_t>(ctl.column("pressure_cmd0"))]), 0.0) << row[0];
+    EXPECT_EQ(number(row[static_cast<std::size_t>(ctl.column("pressure_cmd1"))]), 7.0e5) << row[0];
+  }
+  EXPECT_EQ(after, 600u);
+}
+
 // ---- bad input: exit 2, every problem named ---------------------------------------------------------------
 
 TEST(RigBadInput, ControlNamesEveryProblemAtOnce) {

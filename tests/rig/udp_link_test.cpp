@@ -221,6 +221,25 @@ TEST(UdpLink, HandshakeAndFramesBothWays) {
   ASSERT_TRUE(again.send(command(55)));
   EXPECT_EQ(serving.get(), 55u);
   EXPECT_EQ(server.counters().hellos, 2u);
+
+  // a runtime with another period gets the rig's answer but does not become the peer: its commands are refused,
+  // the peer's still arrive
+  auto serving2 = std::async(std::launch::async, [&] {
+    CommandFrame got = make_command_frame(kLayout);
+    const bool ok = server.receive_command(got, mono_ns() + 5000 * kMs, mono_ns(), &rig_info);
+    return ok ? got.ack_sequence : 0xFFFFFFFFu;
+  });
+  UdpRigLink other({"127.0.0.1", server.port()}, kLayout);
+  LinkInfo answer3;
+  ASSERT_EQ(other.connect(LinkInfo{kLayout, 1'000'000, 0}, answer3, 5.0), "");
+  EXPECT_EQ(answer3.period_ns, 2'000'000);  // the rig's own, to name the difference
+  const std::uint64_t rejected = server.counters().rejected;
+  ASSERT_TRUE(other.send(command(66)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(again.send(command(77)));
+  EXPECT_EQ(serving2.get(), 77u);
+  EXPECT_EQ(server.counters().rejected, rejected + 1);
+  EXPECT_EQ(server.counters().hellos, 3u);
 }
 
 TEST(UdpLink, InvalidDatagramsAreCountedNotDelivered) {

@@ -104,6 +104,7 @@ class FilmRateEstimator {
  public:
   void configure(double period, double filter) noexcept {
     period_ = period;
+    filter_ = filter;
     a_ = period / (filter + period);
     primed_ = false;
   }
@@ -119,9 +120,22 @@ class FilmRateEstimator {
     }
     primed_ = true;
   }
+  /// The same after a gap: the new sample comes `interval` s after the previous one (a rig frame lost), so the
+  /// difference is divided by it and the filter advances by it (a = interval / (filter + interval)).
+  void update(int n, const double* now, double* kappa, double* rate, double interval) noexcept {
+    const double a = interval / (filter() + interval);
+    for (int f = 0; f < n; ++f) {
+      const double raw = primed_ ? (now[f] - kappa[f]) / interval : 0.0;
+      rate[f] += a * (raw - rate[f]);
+      kappa[f] = now[f];
+    }
+    primed_ = true;
+  }
+  /// The filter's time constant, s.
+  [[nodiscard]] double filter() const noexcept { return filter_; }
 
  private:
-  double period_ = 1.0, a_ = 1.0;
+  double period_ = 1.0, a_ = 1.0, filter_ = 0.0;
   bool primed_ = false;
 };
 

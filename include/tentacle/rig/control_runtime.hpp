@@ -36,8 +36,12 @@
 ///      with the torque clamped to match, pressures clamped to [0, max_pressure];
 ///   4. send it, push the period's record (frame, command, timing) into a lock-free ring: a writer thread writes
 ///      the files. The loop allocates nothing, takes no lock and does no file I/O.
-/// Recovery from the safe state: rig.recovery = resume gives the law back after rig.recovery_periods instants
-/// with nothing wrong; stay_safe keeps the safe command until the end. SIGINT/SIGTERM (RuntimeOptions::stop) sends
+/// While safe, the valves hold the pressures of the moment the safe state began (lock_all: all at max_pressure),
+/// whatever the phase schedule commands next. Recovery from the safe state: rig.recovery = resume gives the law
+/// back after rig.recovery_periods instants with nothing wrong (its rate limit starting from the safe command);
+/// stay_safe keeps the safe command until the end. A restart of either end is not recovered from: the runtime
+/// refuses a real-time rig already more than 1 s into its run, and a rig that restarts mid-run is seen as
+/// frames lost (no_frame) and old sequence numbers (out of order). SIGINT/SIGTERM (RuntimeOptions::stop) sends
 /// the safe command (with kCommandFinal) and ends the loop; the files are written either way.
 ///
 /// The run directory (published atomically, io/output_directory.hpp): resolved.yaml; timeseries.csv, one row per
@@ -89,7 +93,8 @@ struct TimingSummary {
 };
 
 struct RuntimeOutcome {
-  std::string status;        ///< "ok" (every instant commanded, never safe), "safe" (ended in or passed through the
+  std::string status;        ///< "ok" (every instant commanded, never safe; in real time: up to the rig's plant's
+                             ///< end, which may come a few periods before the runtime's last instant), "safe" (ended in or passed through the
                              ///< safe state), "interrupted", "rig_stopped" (the rig's plant stopped early),
                              ///< "link_failed" (no handshake)
   std::string message;

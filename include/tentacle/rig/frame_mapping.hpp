@@ -39,7 +39,8 @@ class FrameReader {
   explicit FrameReader(const Model& m);
   /// The readings of frame `f` at time t (s), step `step` (the control instant's integrator step): y, y_rate,
   /// kappa_m, kappa_m_rate copied, films calibrated from counts; at a film sample instant (step a multiple of the
-  /// film's sample period) the film rate estimate advances. Also the angle samples per channel (angles()). No
+  /// film's sample period) the film rate estimate advances, over the real interval since the last frame read (a
+  /// lost frame is not taken for one period). Also the angle samples per channel (angles()). No
   /// allocation.
   const Readings& read(const SensorFrame& f, double t, std::int64_t step) noexcept;
   [[nodiscard]] const Readings& readings() const noexcept { return r_; }

@@ -15,7 +15,7 @@
 namespace tentacle::rig {
 
 /// The shape of the frames: what the rig measures and actuates. The runtime derives the layout it expects from
-/// its scenario (rig_layout in rig/control_runtime.hpp) and refuses a rig that announces another one.
+/// its scenario (rig_layout in rig/frame_mapping.hpp) and refuses a rig that announces another one.
 struct RigLayout {
   int n_channels = 1;  ///< 1 (planar) or 2 (theta, q)
   int n_sensors = 0;   ///< angle-network sensors per channel (0: none)

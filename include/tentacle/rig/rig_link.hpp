@@ -4,7 +4,7 @@
 ///
 ///   class MyDaqLink final : public tentacle::rig::RigLink { ... };   // a DAQ board, EtherCAT, a serial bus
 ///   MyDaqLink link(...);
-///   tentacle::rig::ControlRuntime rt(model, link, options);          // rig/control_runtime.hpp
+///   tentacle::rig::ControlRuntime rt(model, period_steps, link);     // rig/control_runtime.hpp
 ///   rt.run(out_dir);
 ///
 /// `connect` runs once before the loop (it may allocate and block). `send` and `receive` run in the loop every

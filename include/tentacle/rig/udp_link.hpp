@@ -79,8 +79,9 @@ class UdpRigServer {
   bool send_sensor(const SensorFrame& f, std::int64_t now_ns) noexcept;
   /// Releases packets the fault layer held back whose time has come (call every step or period).
   void poll(std::int64_t now_ns) noexcept;
-  /// Waits for a valid command until CLOCK_MONOTONIC reaches deadline_ns; true with it in `c`. A kHello that
-  /// arrives meanwhile (the runtime restarted) is answered with `info` when given. No allocation.
+  /// Waits for a valid command from the peer until CLOCK_MONOTONIC reaches deadline_ns; true with it in `c`.
+  /// Datagrams from another address are rejected. A kHello that arrives meanwhile is answered with `info` when
+  /// given; its sender becomes the peer only when its layout and period are info's. No allocation.
   bool receive_command(CommandFrame& c, std::int64_t deadline_ns, std::int64_t now_ns,
                        const LinkInfo* info = nullptr) noexcept;
   [[nodiscard]] const ServerCounters& counters() const noexcept { return counters_; }

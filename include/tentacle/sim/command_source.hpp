@@ -5,7 +5,7 @@
 /// sensors and the run directory are the offline simulation's while the controller runs in another process.
 ///
 ///   Data d = make_data(model);
-///   attach_command_source(model, d, &source, period_steps);   // sim/simulation.hpp
+///   attach_command_source(d, &source, period_steps);          // sim/simulation.hpp
 ///   run(model, d, observers);                                  // every command now comes from `source`
 ///
 /// With a source attached, step() asks it for the command at the instants k % period_steps == 0 and at the first
