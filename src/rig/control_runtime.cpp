@@ -308,23 +308,33 @@ struct ControlRuntime::Impl {
       return true;
     }
     if (have_previous) {
-      // spikes: a reading that jumps by more than the bound in one frame (times the frames between the two compared:
-      // a lost frame doubles what a reading may move)
+      // spikes: a reading that jumps, beyond what its rate readings predict over the interval (the trapezoid of the
+      // two frames' rates: a fast but smooth motion is not a spike), by more than the bound (times the frames between
+      // the two compared: a lost frame doubles what the prediction may miss)
       const double gap = std::max<double>(1.0, static_cast<double>(seq_distance(previous.sequence, frame.sequence)));
+      const double interval = gap * static_cast<double>(period_ns) * 1e-9;
+      const auto miss = [interval](double now, double before, double rate_now, double rate_before) {
+        return now - before - 0.5 * (rate_now + rate_before) * interval;
+      };
       if (rs.max_reading_step > 0)
-        for (std::size_t i = 0; i < frame.y.size(); ++i)
-          if (std::abs(frame.y[i] - previous.y[i]) > gap * rs.max_reading_step) {
+        for (std::size_t i = 0; i < frame.y.size(); ++i) {
+          const double e = miss(frame.y[i], previous.y[i], frame.y_rate[i], previous.y_rate[i]);
+          if (std::abs(e) > gap * rs.max_reading_step) {
             cause = SafeCause::kSpike;
-            value = frame.y[i] - previous.y[i];
+            value = e;
             return true;
           }
+        }
       if (rs.max_curvature_step > 0) {
-        for (int ch = 0; ch < layout.n_channels && layout.has_tip; ++ch)
-          if (std::abs(frame.kappa_m[ch] - previous.kappa_m[ch]) > gap * rs.max_curvature_step) {
+        for (int ch = 0; ch < layout.n_channels && layout.has_tip; ++ch) {
+          const double e = miss(frame.kappa_m[ch], previous.kappa_m[ch], frame.kappa_m_rate[ch], previous.kappa_m_rate[ch]);
+          if (std::abs(e) > gap * rs.max_curvature_step) {
             cause = SafeCause::kSpike;
-            value = frame.kappa_m[ch] - previous.kappa_m[ch];
+            value = e;
             return true;
           }
+        }
+        // the films deliver no rate: their jump itself (a film moves a few rad/m per s: mrad/m per period)
         for (int f = 0; f < layout.n_films; ++f) {
           const ChainThickFilmSpec& film = m.chain.spec.film;
           const double jump = film_curvature_from_counts(film, frame.film_counts[static_cast<std::size_t>(f)]) -

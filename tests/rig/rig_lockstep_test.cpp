@@ -41,7 +41,10 @@ Lockstep run_lockstep(const TempDir& dir, const std::string& scenario, const std
 // the runtime's readings and commands against the offline run's columns of the same name: readings at the same
 // t; the command sent at instant j is the offline tau_cmd recorded at the next instant (held over the period
 // between them)
-void expect_runtime_matches_offline(const TempDir& dir, const std::vector<std::string>& readings) {
+// (offline_command: the offline column of the command, tau_cmd_theta on the chain, tau_theta on the distributed plant
+// where the command is the torque applied)
+void expect_runtime_matches_offline(const TempDir& dir, const std::vector<std::string>& readings,
+                                    const std::string& offline_command = "tau_cmd_theta") {
   const Csv off = read_csv(dir / "off/timeseries.csv"), ctl = read_csv(dir / "ctl/timeseries.csv");
   const auto at = rows_by_time(off);
   ASSERT_FALSE(ctl.rows.empty());
@@ -52,6 +55,7 @@ void expect_runtime_matches_offline(const TempDir& dir, const std::vector<std::s
     ASSERT_GE(ctl.column(name), 0) << name;
     ASSERT_GE(off.column(name), 0) << name;
   }
+  ASSERT_GE(off.column(offline_command), 0) << offline_command;
   std::size_t compared = 0, commands = 0, mismatches = 0;
   for (std::size_t j = 0; j < ctl.rows.size(); ++j) {
     const auto it = at.find(cell(ctl, j, "t"));
@@ -66,9 +70,9 @@ void expect_runtime_matches_offline(const TempDir& dir, const std::vector<std::s
       const auto next = at.find(cell(ctl, j + 1, "t"));
       if (next == at.end()) continue;
       ++commands;
-      if (cell(ctl, j, "tau_cmd_theta") != cell(off, next->second, "tau_cmd_theta") && ++mismatches <= 5)
+      if (cell(ctl, j, "tau_cmd_theta") != cell(off, next->second, offline_command) && ++mismatches <= 5)
         ADD_FAILURE() << "the command sent at t = " << cell(ctl, j, "t") << ": runtime " << cell(ctl, j, "tau_cmd_theta")
-                      << ", offline " << cell(off, next->second, "tau_cmd_theta");
+                      << ", offline " << cell(off, next->second, offline_command);
     }
   }
   EXPECT_EQ(mismatches, 0u);
@@ -129,6 +133,23 @@ TEST(RigLockstep, ChainWithTheAngleNetworkAndTheorem1EqualsTheOfflineRun) {
   EXPECT_EQ(read_json(dir / "ctl/summary.json")["instants"], 1500);
 }
 
+TEST(RigLockstep, TheDistributedPlantAtFourKilohertzEqualsTheOfflineRun) {
+  // the paper's Sequence 1 on the PDE (N = 96), Theorem 1 sampled at 4 kHz (at 1 kHz its ZOH loop is unstable):
+  // the rig's frames carry the 97 node angles, the three network readings and the tip sensor
+  TempDir dir;
+  const std::string sc = std::string(TENTACLE_SOURCE_DIR) + "/scenarios/paper/seq1.yaml";
+  const Lockstep r = run_lockstep(dir, sc, {"--set", "controller.timing=sampled", "--set", "controller.rate_hz=4000",
+                                            "--set", "integrator.dt=2.5e-4", "--set", "phases[0].duration=0.1",
+                                            "--set", "output.snapshots=[0.0,0.1]", "--set", "output.sample_every=0"});
+  ASSERT_EQ(r.offline.rc, 0) << r.offline.err;
+  ASSERT_EQ(r.control.rc, 0) << r.control.err;  // the paper's violent start is fast, not a spike: no safe state
+  ASSERT_EQ(r.serve_rc, 0) << r.serve_err;
+  expect_directories_equal(dir);
+  expect_runtime_matches_offline(dir, {"y0_theta", "y1_theta", "y2_theta", "yrate1_theta", "kappa_m_theta",
+                                       "kappa_m_rate_theta"}, "tau_theta");
+  EXPECT_EQ(read_json(dir / "ctl/summary.json")["instants"], 400);
+}
+
 // ---- faults in lockstep: deterministic (the faults' clock is the simulated time) -----------------------------
 
 nlohmann::json first_event(const TempDir& dir) {
@@ -173,6 +194,22 @@ nlohmann::json tripped(const TempDir& dir, const std::string& faults, const std:
   EXPECT_EQ(e["cause"], cause);
   if (run != nullptr) *run = r;
   return e;
+}
+
+TEST(RigLockstepFaults, ASpikeOnTheAngleNetworkIsNotMistakenForFastMotion) {
+  // Sequence 1 on the PDE: the readings move fast at the start (the tip curvature by several rad/m per period),
+  // which their rate readings predict; the spike at 0.05 s (0.2 rad m on every network reading) they do not
+  TempDir dir;
+  const std::string sc = std::string(TENTACLE_SOURCE_DIR) + "/scenarios/paper/seq1.yaml";
+  const Lockstep r = run_lockstep(dir, sc, {"--set", "controller.timing=sampled", "--set", "controller.rate_hz=4000",
+                                            "--set", "integrator.dt=2.5e-4", "--set", "phases[0].duration=0.1",
+                                            "--set", "output.snapshots=[0.0,0.1]"},
+                                  {"--faults", "spike=0.05:0.2"});
+  EXPECT_EQ(r.control.rc, 1) << r.control.err;
+  const auto e = first_event(dir);
+  EXPECT_EQ(e["cause"], "sensor_spike");
+  EXPECT_DOUBLE_EQ(e["t"].get<double>(), 0.05);
+  EXPECT_NEAR(e["value"].get<double>(), 0.2, 0.01);  // the jump beyond the rates' prediction
 }
 
 TEST(RigLockstepFaults, ASpikeTripsTheSafeStateAtTheFrameItArrivesIn) {

@@ -20,8 +20,10 @@
 ///      frame (real time: one already received, one older than watchdog_periods periods by its one-way delay above
 ///      the smallest seen, or feedback that lags the commands by more than watchdog_periods + 1 periods in
 ///      watchdog_periods frames in a row: a delayed link), more than deadline_budget consecutive missed deadlines, a stuck
-///      sensor (stuck_frames new frames with bit-identical readings while the angle samples change), a spike (a
-///      reading that jumps by more than max_reading_step / max_curvature_step in one frame), a saturated motor (the
+///      sensor (stuck_frames frames in a row of bit-identical rate readings while the angle samples change, or of a
+///      film disagreeing with its span's angle samples by more than max_film_disagreement), a spike (a
+///      reading that moves by more than max_reading_step / max_curvature_step in one frame beyond what its rate
+///      readings predict; a film's jump itself), a saturated motor (the
 ///      measured current at >= 95 % of its limit for two frames while the set-point is below 80 % of it), a design that
 ///      failed, a law that failed (a non-finite command or Controller::failure()), or the rig reporting its own
 ///      safe state: each puts the runtime in the safe state at once (the command of this very instant), logged with

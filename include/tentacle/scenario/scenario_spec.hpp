@@ -293,8 +293,9 @@ struct RigSpec {
                                       ///< the curvature its span's angle samples give by > max_film_disagreement
                                       ///< (a film whose converter clipped is not compared)
   double max_film_disagreement = 0.5; ///< rad/m (a film's calibration, quantisation and lag stay well below)
-  double max_reading_step = 0.05;     ///< |y_k - y_(k-1)| of an angle-network reading over one frame, rad m; 0 = off
-  double max_curvature_step = 1.0;    ///< the same for tip and film curvatures, rad/m; 0 = off
+  double max_reading_step = 0.05;     ///< an angle-network reading's change over one frame beyond what its rate
+                                      ///< readings predict (trapezoid), rad m; more is a spike; 0 = off
+  double max_curvature_step = 1.0;    ///< the same for the tip curvature; a film's jump itself, rad/m; 0 = off
   double current_limit = 0.0;         ///< |motor current set-point| <= this, A; 0 = plant.chain.motor.current_limit
   double lockstep_timeout = 2.0;      ///< lockstep: wall time a frame may take before the exchange is missed, s, > 0
   bool operator==(const RigSpec&) const = default;  ///< field-by-field, exact
