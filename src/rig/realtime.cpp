@@ -58,20 +58,38 @@ void sleep_until_ns(std::int64_t deadline_ns, const volatile bool* interrupted) 
   }
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 RealtimeSetup enter_realtime(int priority, std::size_t stack_bytes) {
   RealtimeSetup s;
   s.priority = priority;
 
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+  // AddressSanitizer intercepts mlockall and returns 0 without locking anything (its shadow memory cannot be
+  // locked): under it the call is not made and reported refused, so that memory_locked stays true to the facts
+  const char* refused = nullptr;
+  if (kAddressSanitizer) {
+    refused = "not done under AddressSanitizer, which ignores it";
+  } else if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
     s.memory_locked = true;
   } else {
-    const int err = errno;
+    refused = std::strerror(errno);
+  }
+  if (refused != nullptr)
     s.warnings.push_back(fmt::format(
         "mlockall(MCL_CURRENT | MCL_FUTURE) refused ({}): memory is not locked; a page fault can stall the loop "
         "(run as root or grant CAP_IPC_LOCK, or raise the locked-memory limit: `ulimit -l unlimited` / memlock "
         "in /etc/security/limits.conf)",
-        std::strerror(err)));
-  }
+        refused));
 
   // The stack the loop will use, touched now (after mlockall, so MCL_FUTURE keeps it resident); never beyond
   // what the thread's stack has left (64 KiB kept for the calls below this frame).

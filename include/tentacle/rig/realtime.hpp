@@ -25,7 +25,8 @@ struct RealtimeSetup {
                                       ///< larger (run as root or grant CAP_SYS_NICE / rtprio in limits.conf)"
 };
 /// Locks memory and switches the calling thread to SCHED_FIFO at `priority` (1..99) when permitted; prefaults
-/// `stack_bytes` of stack. Never fails: what is refused is reported in warnings.
+/// `stack_bytes` of stack. Never fails: what is refused is reported in warnings. Under AddressSanitizer (which
+/// intercepts mlockall and locks nothing) mlockall is not called and is reported refused.
 RealtimeSetup enter_realtime(int priority = 80, std::size_t stack_bytes = 256 * 1024);
 /// Undoes enter_realtime for the calling thread (back to SCHED_OTHER; memory unlocked).
 void leave_realtime(const RealtimeSetup& s) noexcept;
