@@ -180,26 +180,8 @@ void BM_Crc32Sensor(benchmark::State& state, Which w) {
 }
 
 // ---- one period's sense + control --------------------------------------------------------------------------
-void BM_ControlOnce(benchmark::State& state, Which w) {
-  const Setup& s = setup(w);
-  NullRigLink link;
-  RuntimeOptions opts;
-  opts.realtime_scheduling = false;
-  opts.ring_rows = 16;
-  ControlRuntime rt(s.model, s.period_steps, link, opts);
-  CommandFrame c = make_command_frame(s.layout);
-  rt.control_once(s.frame, c);  // designs the first phase (not timed)
-  for (auto _ : state) {
-    rt.control_once(s.frame, c);
-    benchmark::DoNotOptimize(c.torque.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["safe"] = (c.flags & kCommandSafe) != 0 ? 1 : 0;
-  state.counters["tau0"] = c.torque[0];
-  layout_counters(state, s.layout);
-}
-
-void BM_PeriodPath(benchmark::State& state, Which w) {
+// control_once alone, or (on_the_wire) with the sensor packet's decoding before it and the command's encoding after
+void period_bench(benchmark::State& state, Which w, bool on_the_wire) {
   const Setup& s = setup(w);
   NullRigLink link;
   RuntimeOptions opts;
@@ -211,22 +193,26 @@ void BM_PeriodPath(benchmark::State& state, Which w) {
     state.SkipWithError("encode_sensor failed");
     return;
   }
-  SensorFrame f = make_sensor_frame(s.layout);
+  SensorFrame f = s.frame;
   CommandFrame c = make_command_frame(s.layout);
   rt.control_once(s.frame, c);  // designs the first phase (not timed)
   for (auto _ : state) {
-    if (decode_sensor(in, s.layout, f) != DecodeStatus::kOk) {
+    if (on_the_wire && decode_sensor(in, s.layout, f) != DecodeStatus::kOk) {
       state.SkipWithError("decode_sensor failed");
       return;
     }
     rt.control_once(f, c);
-    benchmark::DoNotOptimize(encode_command(c, s.layout, out));
+    if (on_the_wire) benchmark::DoNotOptimize(encode_command(c, s.layout, out));
+    benchmark::DoNotOptimize(c.torque.data());
     benchmark::ClobberMemory();
   }
   state.counters["safe"] = (c.flags & kCommandSafe) != 0 ? 1 : 0;
   state.counters["tau0"] = c.torque[0];
   layout_counters(state, s.layout);
 }
+
+void BM_ControlOnce(benchmark::State& state, Which w) { period_bench(state, w, false); }
+void BM_PeriodPath(benchmark::State& state, Which w) { period_bench(state, w, true); }
 
 void BM_ReadAndLaw(benchmark::State& state, Which w) {
   const Setup& s = setup(w);

@@ -1,7 +1,7 @@
 // Writes the committed seed corpus of rig_packet_fuzzer (fuzz/corpus/rig_packet/): one valid packet of each
 // type for a few layouts. Run once by hand after a change of the wire format:
-//   g++ -std=c++20 -Iinclude fuzz/rig_packet_seeds.cpp src/rig/packet.cpp src/rig/frames.cpp -o /tmp/seeds
-//   /tmp/seeds fuzz/corpus/rig_packet
+//   g++ -std=c++20 -Iinclude fuzz/rig_packet_seeds.cpp src/rig/packet.cpp src/rig/frames.cpp -o build/rig_packet_seeds
+//   build/rig_packet_seeds fuzz/corpus/rig_packet
 #include <cstdio>
 #include <string>
 #include <vector>

@@ -394,7 +394,7 @@ struct ControlRuntime::Impl {
   }
 
   // the command of instant i (t, phase p), into cmd
-  void command(std::int64_t i, double t, int p, bool fresh, bool design_ready) noexcept {
+  void command(std::int64_t i, double t, int p, bool design_ready) noexcept {
     const PhaseModel& ph = m.phases[static_cast<std::size_t>(p)];
     const ControllerSpec& c = ph.spec.controller;
     Channels tau = last_tau;
@@ -450,7 +450,6 @@ struct ControlRuntime::Impl {
     last_tau = tau;
     cmd.flags = safe ? kCommandSafe : 0u;
     cmd.ack_sequence = frame.sequence;
-    (void)fresh;
   }
 
   // the safe state now; every cause is logged the first time it trips (also while already safe: what else went wrong)
@@ -519,8 +518,7 @@ struct ControlRuntime::Impl {
   // (the clocks' offset); older than watchdog_periods periods: stale
   bool have_offset = false;
   std::int64_t min_offset = 0, offset_stamp = 0;
-  void check_age(std::int64_t received_at, std::int64_t step_ns) noexcept {
-    (void)step_ns;
+  void check_age(std::int64_t received_at) noexcept {
     const std::int64_t off = received_at - frame.timestamp_ns;
     // the smallest offset seen, leaking upwards by 200 ppm of the time between frames: two clocks that drift apart
     // (a rig's oscillator) are followed, a frame that arrives later than the others is not
@@ -550,14 +548,15 @@ struct ControlRuntime::Impl {
     }
   }
 
-  void record_rtt(std::int64_t received_at) noexcept {
+  // the round trip of the command this frame acknowledges, recorded once per command; NaN when there is none
+  double record_rtt(std::int64_t received_at) noexcept {
     const std::uint32_t a = frame.ack_sequence;
-    if (a == 0) return;
     const std::size_t slot = a % kSendSlots;
-    if (send_seq[slot] == a && send_ns[slot] != 0) {
-      rtt.record(received_at - send_ns[slot]);
-      send_ns[slot] = 0;  // once per command
-    }
+    if (a == 0 || send_seq[slot] != a || send_ns[slot] == 0) return std::numeric_limits<double>::quiet_NaN();
+    const std::int64_t round_trip = received_at - send_ns[slot];
+    rtt.record(round_trip);
+    send_ns[slot] = 0;  // once per command
+    return static_cast<double>(round_trip);
   }
 
   // ---- the record of one instant (the loop: no allocation) ---------------------------------------------------
@@ -737,7 +736,7 @@ void ControlRuntime::control_once(const SensorFrame& f, CommandFrame& c) noexcep
   std::swap(s.previous, s.frame);
   s.frame = s.previous;  // keep `frame` current (same sizes)
   s.have_previous = true;
-  s.command(0, 0.0, p, true, true);
+  s.command(0, 0.0, p, true);
   c.torque = s.cmd.torque;
   c.current = s.cmd.current;
   c.flags = s.cmd.flags;
@@ -843,13 +842,10 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
     double round_trip = std::numeric_limits<double>::quiet_NaN();
     if (fresh) {
       s.missing = 0;
-      const std::size_t slot = s.frame.ack_sequence % kSendSlots;
-      if (s.frame.ack_sequence != 0 && s.send_seq[slot] == s.frame.ack_sequence && s.send_ns[slot] != 0)
-        round_trip = static_cast<double>(received_at - s.send_ns[slot]);
-      s.record_rtt(received_at);
+      round_trip = s.record_rtt(received_at);
       s.reader.read(s.frame, t, k);
       if (!out.lockstep) {
-        s.check_age(received_at, step_ns);
+        s.check_age(received_at);
         // a link that delays every frame: the rig's feedback lags the commands by more than K + 1 periods, K frames
         // in a row (a constant delay from the start cannot show in the frames' age)
         const int K = m.spec.rig.watchdog_periods;
@@ -886,7 +882,7 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
       s.previous = s.frame;  // same sizes: a copy without allocation
       s.have_previous = true;
     }
-    s.command(idx, t, p, fresh, ready);
+    s.command(idx, t, p, ready);
     ++s.cmd.sequence;
     s.cmd.timestamp_ns = out.lockstep ? std::llround(t * 1e9) : monotonic_ns() - t0;
     const std::int64_t sent = monotonic_ns();
@@ -941,7 +937,7 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
           double value = 0;
           if (s.check(false, cause, value)) s.enter_safe(out.t_end, i, cause, value);
           if (s.safe) {
-            s.command(std::max<std::int64_t>(i - 1, 0), out.t_end, std::max(s.phase, 0), false, false);
+            s.command(std::max<std::int64_t>(i - 1, 0), out.t_end, std::max(s.phase, 0), false);
             ++s.cmd.sequence;
             s.link.send(s.cmd);
           }
@@ -998,7 +994,7 @@ RuntimeOutcome ControlRuntime::run(const std::filesystem::path& out_dir) {
         for (std::size_t k = 0; k < s.safe_pressure.size(); ++k) s.safe_pressure[k] = s.cmd.pressure[k];
       }
       s.safe = true;
-      s.command(i, out.t_end, std::max(s.phase, 0), false, false);
+      s.command(i, out.t_end, std::max(s.phase, 0), false);
     }
     s.cmd.flags |= kCommandFinal;
     for (int r = 0; r < 3; ++r) {

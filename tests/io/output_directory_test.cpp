@@ -28,7 +28,7 @@ std::string message_of(const std::function<void()>& f) {
 }
 
 TEST(CheckedFile, FullDeviceFailsAtCloseNamingTheFileAndTheReason) {
-  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  ASSERT_TRUE(fs::exists("/dev/full")) << "Linux's /dev/full (every write fails with ENOSPC) is missing";
   // a small write sits in the buffer: the failure comes at close (fflush), never silently
   CheckedFile f("/dev/full", "o/summary.json");
   f.write(std::string(100, 'x'));
@@ -37,7 +37,7 @@ TEST(CheckedFile, FullDeviceFailsAtCloseNamingTheFileAndTheReason) {
 }
 
 TEST(CheckedFile, FullDeviceFailsAtTheWriteThatOverflowsTheBuffer) {
-  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  ASSERT_TRUE(fs::exists("/dev/full")) << "Linux's /dev/full (every write fails with ENOSPC) is missing";
   CheckedFile f("/dev/full", "o/timeseries.csv");
   EXPECT_EQ(message_of([&] { f.write(std::string(1 << 17, 'x')); }), "cannot write o/timeseries.csv: No space left on device");
 }
