@@ -1,5 +1,10 @@
-"""Parallel runs: run_many and rollout on threads (the GIL released) give the results of one thread, faster.
-ctest runs this file alone (RUN_SERIAL): the speedup needs both cores."""
+"""Parallel runs: run_many and rollout on threads (the GIL released) give the results of one thread, and the threads
+run at once. ctest runs this file alone (RUN_SERIAL): running at once needs both cores.
+
+What is asserted is concurrency, the property of the binding: over a two-thread call the process uses more than 1.5
+s of CPU per second of wall time (a call that held the GIL would use 1). The speedup itself depends on the
+hardware: on CI two vCPUs gave 1.16x where this machine's two cores give 2x (hyperthreads of one core, or a busy
+host), so it is reported, not asserted."""
 import os
 import time
 
@@ -31,25 +36,39 @@ def test_run_many_names_the_bad_spec():
     assert "plant.theta.EI = -1: must be > 0" in [str(p) for p in e.value.problems]
 
 
-def test_run_many_is_faster_on_two_threads():
-    """Independent runs on 2 threads against 1 (the GIL released): measurably faster on 2 cores (best of 3, so a
-    moment of load elsewhere does not decide)."""
+def timed(call, arg):
+    """(wall seconds, process CPU seconds over all threads) of call(arg)"""
+    w0, c0 = time.perf_counter(), time.process_time()
+    call(arg)
+    return time.perf_counter() - w0, time.process_time() - c0
+
+
+def assert_concurrent(prepare, call):
+    """call(prepare(), threads): the same work on 1 and on 2 threads, each on fresh input from prepare() (made
+    outside the timing). Best of 3, so a moment of load elsewhere does not decide: the two-thread call keeps both
+    cores busy (CPU / wall > 1.5); the one-thread call does not (< 1.3, the check that CPU time measures what it
+    should)."""
+    call(prepare(), 1)  # warm up
+    busy1, busy2, speedup = float("inf"), 0.0, 0.0
+    for _ in range(3):
+        w1, c1 = timed(lambda x: call(x, 1), prepare())
+        w2, c2 = timed(lambda x: call(x, 2), prepare())
+        busy1, busy2, speedup = min(busy1, c1 / w1), max(busy2, c2 / w2), max(speedup, w1 / w2)
+    assert w1 > 0.03, w1  # enough work to time
+    assert busy1 < 1.3, (busy1, busy2, speedup)
+    assert busy2 > 1.5, (busy1, busy2, speedup)
+    print(f"cores busy: {busy1:.2f} on one thread, {busy2:.2f} on two; speedup {speedup:.2f}x")
+
+
+def test_run_many_runs_its_threads_at_once():
+    """Independent runs on 2 threads against 1 (the GIL released)."""
     if not TIMED:
         pytest.skip("one core, or the sanitizer build")
-    specs = [tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 1.0) for _ in range(4)]
-    tentacle.run_many(specs[:1], threads=1)  # warm up
-    t1 = t2 = float("inf")
-    for _ in range(3):
-        t0 = time.perf_counter()
-        tentacle.run_many(specs, threads=1)
-        t1 = min(t1, time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        tentacle.run_many(specs, threads=2)
-        t2 = min(t2, time.perf_counter() - t0)
-    assert t1 / t2 > 1.3, (t1, t2)
+    specs = [tentacle.Scenario.default().set("output.snapshots", []).set("phases[0].duration", 2.0) for _ in range(8)]
+    assert_concurrent(lambda: specs, lambda x, threads: tentacle.run_many(x, threads=threads))
 
 
-def test_rollout_equals_stepping_one_by_one_and_is_faster():
+def test_rollout_equals_stepping_one_by_one_and_runs_its_threads_at_once():
     spec = tentacle.Scenario.default().set("output.snapshots", [])
     model = tentacle.compile(spec)
     datas = [model.make_data() for _ in range(4)]
@@ -66,17 +85,9 @@ def test_rollout_equals_stepping_one_by_one_and_is_faster():
     assert not np.array_equal(datas[0].get_state(), datas[3].get_state())
     if not TIMED:
         return
-    t1 = t2 = float("inf")
-    for _ in range(3):
-        batch = [d.copy() for d in ref + ref]
-        t0 = time.perf_counter()
-        tentacle.rollout(model, batch, nstep=2400, threads=1)
-        t1 = min(t1, time.perf_counter() - t0)
-        batch = [d.copy() for d in ref + ref]
-        t0 = time.perf_counter()
-        tentacle.rollout(model, batch, nstep=2400, threads=2)
-        t2 = min(t2, time.perf_counter() - t0)
-    assert t1 / t2 > 1.3, (t1, t2)
+    # 16 fresh copies a call (a finished data steps no more): 2400 steps, short of the scenario's end
+    assert_concurrent(lambda: [d.copy() for d in ref * 4],
+                      lambda batch, threads: tentacle.rollout(model, batch, nstep=2400, threads=threads))
 
 
 def test_run_many_checks_every_controller_before_running(tmp_path):

@@ -92,13 +92,15 @@ TEST(RigRealtime, TwoSecondsAtOneKilohertzCompleteAndReportTheirJitter) {
 
 TEST(RigRealtime, AnOutageTripsTheWatchdogAfterItsPeriods) {
   TempDir dir;
-  const Realtime r = run_realtime(dir, "outage=0.3:0.1");
+  // 20 periods (20 ms): the simulated rig is an ordinary process, and a loaded machine can stall it for a few ms
+  // (seen on CI: a 3-period watchdog tripped 7 ms into the run, before the outage). The outage is 100 periods.
+  const Realtime r = run_realtime(dir, "outage=0.3:0.1", {"--set", "rig.watchdog_periods=20"});
   expect_valid_and_safe_after_trip(dir, r, "no_frame");
   const auto& e = r.summary["safety"]["events"][0];
   EXPECT_EQ(e["cause"], "no_frame");
-  EXPECT_GE(e["value"].get<double>(), 3.0);  // rig.watchdog_periods frames missing
-  // the runtime's clock starts a few ms after the rig's: the outage begins near 0.3 s on it
-  EXPECT_GT(e["t"].get<double>(), 0.25);
+  EXPECT_GE(e["value"].get<double>(), 20.0);  // rig.watchdog_periods frames missing
+  // the runtime's clock starts a few ms after the rig's: the outage begins near 0.3 s on it, the trip 20 ms later
+  EXPECT_GT(e["t"].get<double>(), 0.27);
   EXPECT_LT(e["t"].get<double>(), 0.4);
 }
 
