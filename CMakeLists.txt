@@ -68,6 +68,16 @@ set_target_properties(tentacle_rig PROPERTIES EXPORT_NAME rig OUTPUT_NAME tentac
 target_link_libraries(tentacle_rig PUBLIC tentacle_io Threads::Threads PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 tentacle_set_warnings(tentacle_rig)
 
+# ---- tentacle::sweep: sweeps and Monte Carlo over scenarios (plans, tasks, the process pool, results) -------
+# Boost (header-only, Debian's default libboost-dev): the Sobol sequence's direction numbers (boost/random/sobol.hpp)
+file(GLOB TENTACLE_SWEEP_SOURCES CONFIGURE_DEPENDS src/sweep/*.cpp)
+find_package(Boost 1.72 REQUIRED)
+add_library(tentacle_sweep ${TENTACLE_SWEEP_SOURCES})
+add_library(tentacle::sweep ALIAS tentacle_sweep)
+set_target_properties(tentacle_sweep PROPERTIES EXPORT_NAME sweep OUTPUT_NAME tentacle_sweep)
+target_link_libraries(tentacle_sweep PUBLIC tentacle_io PRIVATE Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+tentacle_set_warnings(tentacle_sweep)
+
 # ---- the CLI ---------------------------------------------------------------------------------
 file(GLOB TENTACLE_CLI_SOURCES CONFIGURE_DEPENDS apps/tentacle/*.cpp)
 # `tentacle plot` from the build tree: the copy of the script beside the built package it imports (python/);
@@ -78,7 +88,7 @@ else()
   set(TENTACLE_PLOT_SCRIPT_BUILD ${CMAKE_CURRENT_SOURCE_DIR}/python/tentacle_plot.py)
 endif()
 add_executable(tentacle ${TENTACLE_CLI_SOURCES})
-target_link_libraries(tentacle PRIVATE tentacle_rig tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(tentacle PRIVATE tentacle_rig tentacle_sweep tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}"
   TENTACLE_PLOT_SCRIPT_BUILD="${TENTACLE_PLOT_SCRIPT_BUILD}"
   TENTACLE_PLOT_SCRIPT_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/tentacle_plot.py")
@@ -103,7 +113,7 @@ endif()
 
 # ---- install rules and package config ----------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS tentacle_core tentacle_io tentacle_rig EXPORT tentacleTargets
+install(TARGETS tentacle_core tentacle_io tentacle_rig tentacle_sweep EXPORT tentacleTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS tentacle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

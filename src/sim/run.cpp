@@ -11,25 +11,6 @@ namespace tentacle {
 
 namespace {
 
-// the controller's error of the theta channel for the current state, as the Monitor's wsv_err_theta /
-// kappa_err_theta columns compute it (same expressions: the same bits); false when the phase has none
-bool theta_error(const Model& m, const Data& d, double& e) {
-  if (d.designs.empty()) return false;
-  const PhaseDesign& des = d.designs.back();
-  const PhaseModel& ph = m.phases[static_cast<std::size_t>(std::max(d.phase, 0))];
-  if (des.kind == ControllerKind::kTheorem1 && des.t1.ok && m.has_network) {
-    e = des.t1.gains.wsv_d[0] - ph.network.wsv.dot(sample_angles(m, d, 0));
-    return true;
-  }
-  if (des.kind == ControllerKind::kTheorem2 && des.t2.ok) {
-    const int src = des.t2.gains.source;
-    const double km = src > 0 ? d.readings.film_kappa[static_cast<std::size_t>(src - 1)] : d.readings.kappa_m[0];
-    e = des.t2.gains.kappa_d[0] - km;
-    return true;
-  }
-  return false;
-}
-
 // per-phase error histories and torque peaks, storage reserved before the loop
 class PhaseTracker {
  public:
@@ -42,7 +23,7 @@ class PhaseTracker {
     if (p >= err_.size()) return;
     peak_[p] = std::max(peak_[p], std::abs(applied_torque(m, d)[0]));
     double e = 0.0;
-    if (theta_error(m, d, e)) {
+    if (controller_error(m, d, e)) {
       err_[p].emplace_back(d.t, e);
       kind_[p] = d.designs.back().kind == ControllerKind::kTheorem1 ? 1 : 2;
     }
@@ -74,6 +55,23 @@ class PhaseTracker {
 };
 
 }  // namespace
+
+bool controller_error(const Model& m, const Data& d, double& e) {
+  if (d.designs.empty()) return false;
+  const PhaseDesign& des = d.designs.back();
+  const PhaseModel& ph = m.phases[static_cast<std::size_t>(std::max(d.phase, 0))];
+  if (des.kind == ControllerKind::kTheorem1 && des.t1.ok && m.has_network) {
+    e = des.t1.gains.wsv_d[0] - ph.network.wsv.dot(sample_angles(m, d, 0));
+    return true;
+  }
+  if (des.kind == ControllerKind::kTheorem2 && des.t2.ok) {
+    const int src = des.t2.gains.source;
+    const double km = src > 0 ? d.readings.film_kappa[static_cast<std::size_t>(src - 1)] : d.readings.kappa_m[0];
+    e = des.t2.gains.kappa_d[0] - km;
+    return true;
+  }
+  return false;
+}
 
 RunSummary run(const Model& m, Data& d, std::span<RunObserver* const> observers, const RunControl& control) {
   using clock = std::chrono::steady_clock;

@@ -72,6 +72,12 @@ struct RunControl {
   double progress_every_seconds = 0.5;
 };
 
+/// The controller's error of the theta channel in the state `d` holds, as the per-phase metrics read it (and the
+/// Monitor's wsv_err_theta / kappa_err_theta columns, the same expressions): omega~^d - omega~ (rad, Theorem 1)
+/// or kappa_d(l) - kappa_m (rad/m, Theorem 2, from the sensor the law reads). false when the current phase has
+/// no working design (then e is untouched).
+bool controller_error(const Model& m, const Data& d, double& e);
+
 /// Runs `d` (fresh from make_data, or part-way) to the end of `m`'s phases, or to a failure or a stop request.
 /// Sets d.status = kInterrupted on a stop. Never throws for numerical reasons (an observer may throw).
 RunSummary run(const Model& m, Data& d, std::span<RunObserver* const> observers, const RunControl& control = {});
