@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "cmd_rig.hpp"
+#include "cmd_sweep.hpp"
 #include "signals.hpp"
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/io/run_writer.hpp"
@@ -88,6 +89,21 @@ int main(int argc, char** argv) {
   control->add_flag("--no-realtime", ca.no_realtime, "Do not ask for SCHED_FIFO and mlockall");
   control->add_option("--wait", ca.wait, "Seconds to wait for the rig's handshake and first frame")->capture_default_str();
 
+  // sweep SWEEP.yaml | sweep merge DIR
+  cli::SweepArgs wa;
+  std::string merge_dir;
+  auto* swp = app.add_subcommand("sweep", "Run a sweep (a grid and random draws over scenarios) on a local pool, "
+                                          "or one shard of it (docs/sweeps.md)");
+  swp->require_subcommand(0, 1);
+  swp->add_option("sweep_file", wa.sweep_file, "Sweep YAML file");
+  swp->add_option("--out", wa.out_dir, "Sweep directory")->capture_default_str();
+  swp->add_option("--jobs", wa.jobs, "Worker processes")->capture_default_str();
+  swp->add_option("--shard", wa.shard, "Run the i-th of n slices only: i/n, or env (Slurm array, Open MPI, PMI rank)");
+  swp->add_flag("--keep-runs", wa.keep_runs, "Also write each task's run directory (DIR/runs/task-<i>/)");
+  swp->add_flag("--quiet", wa.quiet, "No progress line or final report");
+  auto* merge = swp->add_subcommand("merge", "Gather the shards of a sweep directory into DIR/results.csv");
+  merge->add_option("dir", merge_dir, "Sweep directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -125,6 +141,14 @@ int main(int argc, char** argv) {
     if (*plt) return cli::run_plot_script(run_dir);
     if (*serve) return cli::rig_serve_command(sa);
     if (*control) return cli::rig_control_command(ca);
+    if (*merge) return cli::sweep_merge_command(merge_dir);
+    if (*swp) {
+      if (wa.sweep_file.empty()) {
+        std::cerr << "tentacle sweep: a sweep file is required (tentacle sweep SWEEP.yaml, or tentacle sweep merge DIR)\n";
+        return cli::kExitInvalid;
+      }
+      return cli::sweep_command(wa);
+    }
     if (*chk)
       return cli::check_gains_command(cscenario, csets, cjson,
                                       synth_opt->count() > 0 ? std::optional<double>(synth) : std::nullopt);
