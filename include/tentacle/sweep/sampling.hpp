@@ -14,9 +14,10 @@
 ///   - kLatinHypercube: each dimension is cut in n equal strata and every stratum holds exactly one sample:
 ///     u[j][d] = (perm_d[j] + v[j][d]) / n, perm_d a permutation of 0..n-1 drawn from (seed, d) by
 ///     Fisher-Yates, v uniform in (0, 1) from (seed, j, d).
-///   - kSobol: the Sobol sequence (Boost.Random's direction numbers, Joe and Kuo), points 1..n (point 0, the
-///     origin, is skipped), shifted to the middle of their 2^-32 cell: u = (x + 0.5) / 2^32. The seed does not
-///     enter (an unscrambled low-discrepancy sequence); dims <= 3667.
+///   - kSobol: the Sobol sequence (Boost.Random's sobol_engine, Joe and Kuo's direction numbers) on 32 bits,
+///     points 1..n (point 0, the origin, is skipped: the first point is (1/2, 1/2, ...)), shifted to the middle
+///     of their 2^-32 cell: u = (x + 0.5) / 2^32. The seed does not enter (an unscrambled low-discrepancy
+///     sequence); dims <= 3667. Its balance holds for n a power of 2.
 ///
 /// Distributions (each with its quantile x(u); parameters checked by validate_distribution):
 ///   uniform(low, high)                 x = low + u (high - low)                    high > low
@@ -69,8 +70,8 @@ std::uint64_t splitmix64(std::uint64_t x);
 /// A uniform double in (0, 1) from 64 random bits (the top 53, shifted half a step off 0).
 double uniform01(std::uint64_t bits);
 
-/// The scenario seed of task `index`: mixes (master, index), never 0. A task's result depends on it, never
-/// on which worker ran the task.
+/// The scenario seed of task `index`: mixes (master, index), in [1, 2^52] (a float64 column holds it exactly).
+/// A task's result depends on it, never on which worker ran the task.
 std::uint64_t task_seed(std::uint64_t master, std::uint64_t index);
 
 /// The design's points: n rows of dims numbers in (0, 1), row j the j-th sample (see the file comment).

@@ -13,20 +13,20 @@
 /// Columns of the results table (results.csv, docs/sweeps.md): `task`, one per axis (its path), one per draw
 /// (its path), `seed` (unless seed_path is ""), then the metrics' columns:
 ///   status, message, t_end, t_fail, steps, warnings          one each
-///   initial_error, final_error, settling_time, peak_torque,  one per phase of task 0's scenario:
+///   initial_error, final_error, settling_time, peak_torque,  one per phase of the base scenario:
 ///   unmodelled                                               "<metric>.<phase name>"
-///   certificate                                              per controlled phase of task 0 and channel (theta;
+///   certificate                                              per controlled phase of the base and channel (theta;
 ///                                                            q in 3-D): "cert.<phase>.<channel>.printed",
 ///                                                            ".corrected", ".gamma", ".margin"
 ///   final.<column>                                           "final.<column>"
-/// A task whose scenario has fewer phases than task 0's leaves the missing cells empty.
+/// The base scenario is the base file with `set` applied; a task with fewer phases leaves the missing cells empty.
 ///
 /// make_plan checks, all at once (field names as in the sweep file, exit 2 in the CLI):
 ///   - the base scenario with `set` applied reads and validates (its problems, prefixed "base: ");
 ///   - every axis value reads at its path ("axes[0].values[3] = abc: controller.k1: must be a number"), every
 ///     draw's path takes a number (its median quantile), seed_path takes an unsigned integer: an unknown path
 ///     is named with the reader's suggestion ("axes[0].path = controller.k11: unknown key (did you mean 'k1'?)");
-///   - every final.<column> is a column of task 0's run.
+///   - every final.<column> is a column of the base scenario's run (timeseries.csv names).
 /// A task whose own scenario fails validation (a draw out of range, say) is not bad input: it is run as a result
 /// with status "invalid" and the problems as its message (task_runner.hpp).
 ///
@@ -63,7 +63,7 @@ struct SweepPlan {
   SweepSpec spec;
   std::string sweep_text;        ///< the sweep file's bytes
   std::string base_text;         ///< the base scenario's YAML (the file, or the embedded default)
-  ScenarioSpec task0;            ///< task 0's scenario, validated
+  ScenarioSpec base_spec;        ///< the base scenario with `set` applied, validated: its phases name the columns
   std::size_t n_grid = 1, n_samples = 1, n_tasks = 1;
   std::vector<std::vector<double>> draw_values;  ///< n_samples x draws: the drawn parameter values
   std::vector<Column> columns;

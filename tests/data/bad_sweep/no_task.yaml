@@ -1,0 +1,2 @@
+# expect: sweep: has no task: give axes or random draws
+name: nothing
