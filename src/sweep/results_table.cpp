@@ -308,7 +308,7 @@ void prepare_directory(const std::string& dir, const SweepPlan& plan) {
   if (m.present) return;
   // the manifest last: it marks the directory complete (concurrent shards write the same bytes, each atomically)
   write_atomically(d / "sweep.yaml", plan.sweep_text);
-  write_atomically(d / "base.yaml", to_yaml(plan.task0));
+  write_atomically(d / "base.yaml", to_yaml(plan.base_spec));
   write_atomically(d / "manifest.json", manifest_text(plan));
 }
 
