@@ -283,6 +283,31 @@ TEST(SweepCli, BadInputIsNamedAllAtOnceAndNothingIsWritten) {
   EXPECT_NE(r.err.find("\n  --jobs = 0: must be >= 1\n"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp.path() / "d"));
 
+  // the sweep file's problems with the options' ones, in one report
+  write(tmp.path() / "bad.yaml", R"(set:
+  phases[0].duration: 0.2
+axes:
+  - {path: controller.k1, values: [10, 20]}
+  - {path: controller.k2, values: []}
+random:
+  samples: 2
+  draws:
+    - {path: plant.theta.EI, dist: normal, mean: 0.1, std: -1}
+)");
+  const CliResult bad = sweep_cli(tmp.path(), {"sweep", "bad.yaml", "--out", "d", "--shard", "2/2", "--jobs", "-1"});
+  EXPECT_EQ(bad.rc, 2) << bad.err;
+  for (const char* e : {"invalid sweep bad.yaml:\n", "\n  axes[1].values = []: must be a non-empty list\n",
+                        "\n  random.draws[0].std = -1: must be > 0\n", "\n  --shard = 2/2: must be i/n with 0 <= i < n\n",
+                        "\n  --jobs = -1: must be >= 1\n"})
+    EXPECT_NE(bad.err.find(e), std::string::npos) << "missing: " << e << "\ngot:\n" << bad.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "d"));
+  // a path the scenario does not have (make_plan, once the file reads)
+  write(tmp.path() / "path.yaml", "axes:\n  - {path: controller.k11, values: [10, 20]}\n");
+  const CliResult path = sweep_cli(tmp.path(), {"sweep", "path.yaml", "--out", "d"});
+  EXPECT_EQ(path.rc, 2) << path.err;
+  EXPECT_NE(path.err.find("axes[0].path = controller.k11: unknown key (did you mean 'k1'?)"), std::string::npos) << path.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "d"));
+
   const CliResult env = sweep_cli(tmp.path(), {"sweep", "map.yaml", "--out", "d", "--shard", "env"},
                                   "env -u SLURM_ARRAY_TASK_ID -u OMPI_COMM_WORLD_RANK -u PMI_RANK");
   EXPECT_EQ(env.rc, 2) << env.err;
