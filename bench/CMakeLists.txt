@@ -5,6 +5,8 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmar
 list(FILTER bench_sources EXCLUDE REGEX "mujoco_[^/]*_benchmark\\.cpp$")
 # The rig loop benchmark is a plain program (a loop over wall time, not Google Benchmark): its own rule below.
 list(FILTER bench_sources EXCLUDE REGEX "rig_loop_benchmark\\.cpp$")
+# The sweep benchmark is a plain program too (whole sweeps over wall time): its own rule below.
+list(FILTER bench_sources EXCLUDE REGEX "sweep_benchmark\\.cpp$")
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -18,6 +20,10 @@ target_link_libraries(rig_path_benchmark PRIVATE tentacle_rig)
 # The fixed-rate loop of the rig runtime: period jitter and missed deadlines under enter_realtime (POSIX)
 add_executable(rig_loop_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/rig_loop_benchmark.cpp)
 target_link_libraries(rig_loop_benchmark PRIVATE tentacle_rig fmt::fmt)
+
+# Sweeps (issue 12): tasks per second per core on the Sequence 1 gain map, overhead per task, speedup 1 -> 2 jobs
+add_executable(sweep_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/sweep_benchmark.cpp)
+target_link_libraries(sweep_benchmark PRIVATE tentacle_sweep fmt::fmt)
 
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY mujoco)

@@ -92,9 +92,10 @@ struct FrameHead {
 /// The worker's loop: a task index in (u64), its result out; EOF ends it. Never returns.
 [[noreturn]] void worker_main(int fd, const SweepPlan& plan, const SweepOptions& options,
                               const std::set<std::size_t>& crash) {
-  // the parent decides on stops: a terminal's SIGINT reaches the whole process group
+  // the parent decides on stops: a terminal's SIGINT (or a scheduler's SIGTERM) reaches the whole process group, and
+  // the running task is to finish and be recorded; a parent that dies takes its workers with it (PDEATHSIG)
   ::signal(SIGINT, SIG_IGN);
-  ::signal(SIGTERM, SIG_DFL);
+  ::signal(SIGTERM, SIG_IGN);
   ::signal(SIGPIPE, SIG_DFL);
   for (;;) {
     std::uint64_t task = 0;
@@ -334,7 +335,11 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options, std::
           // the worker died on its task: a result ("crashed"), and a new worker if there is work left
           const std::size_t task = w.task;
           const int status = pool.reap(slot[k]);
-          record(crashed_result(plan, task, death_text(status)));
+          // killed from outside while the sweep stops: not a crash of the task, which stays undone
+          const bool stopped = stopping() && WIFSIGNALED(status) &&
+                               (WTERMSIG(status) == SIGKILL || WTERMSIG(status) == SIGTERM ||
+                                WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGHUP);
+          if (!stopped) record(crashed_result(plan, task, death_text(status)));
           if (!todo.empty() && !stopping()) pool.spawn(slot[k]);
           continue;
         }
