@@ -163,9 +163,11 @@ TEST(SweepCli, InterruptedBySigintThenRerunCompletesWithTheSameTable) {
   const fs::path journal = tmp.path() / "int/shards/shard-0-of-1.csv";
   const pid_t pid = fork();
   if (pid == 0) {
+    // its own process group, which the signal goes to, as a terminal's Ctrl-C does: the workers get it too
+    setpgid(0, 0);
     if (chdir(tmp.path().c_str()) != 0) _exit(127);
     if (!freopen("int.stderr", "w", stderr)) _exit(127);
-    execl(TENTACLE_CLI, TENTACLE_CLI, "sweep", "map.yaml", "--out", "int", "--jobs", "1", static_cast<char*>(nullptr));
+    execl(TENTACLE_CLI, TENTACLE_CLI, "sweep", "map.yaml", "--out", "int", "--jobs", "2", static_cast<char*>(nullptr));
     _exit(127);
   }
   ASSERT_GT(pid, 0);
@@ -174,7 +176,7 @@ TEST(SweepCli, InterruptedBySigintThenRerunCompletesWithTheSameTable) {
   while (std::chrono::steady_clock::now() < until &&
          (!fs::exists(journal) || count_lines(read_text(journal.string())) < 2 + 3))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  kill(pid, SIGINT);
+  kill(-pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
   const std::string err = read_text(tmp / "int.stderr");
@@ -185,6 +187,7 @@ TEST(SweepCli, InterruptedBySigintThenRerunCompletesWithTheSameTable) {
   EXPECT_GE(done, 3u);
   ASSERT_LT(done, 24u) << "the sweep ended before the signal: nothing was interrupted";
   EXPECT_FALSE(fs::exists(tmp.path() / "int/results.csv"));
+  EXPECT_EQ(read_text(journal.string()).find("crashed"), std::string::npos) << "the workers finish their tasks on SIGINT";
 
   const CliResult rerun = sweep_cli(tmp.path(), {"sweep", "map.yaml", "--out", "int", "--jobs", "2"});
   ASSERT_EQ(rerun.rc, 0) << rerun.err;
