@@ -104,14 +104,22 @@ struct FrameHead {
       ::signal(SIGABRT, SIG_DFL);
       std::abort();
     }
-    TaskOptions topts;
-    if (options.keep_runs) topts.run_dir = (fs::path(options.out_dir) / "runs" / ("task-" + std::to_string(task))).string();
-    TaskResult r = run_task(plan, static_cast<std::size_t>(task), topts);
-    const std::string line = csv_line(r.cells);
-    FrameHead h{task, r.wall_seconds, static_cast<std::uint32_t>(r.status.size()), static_cast<std::uint32_t>(line.size())};
-    std::string frame(reinterpret_cast<const char*>(&h), sizeof h);
-    frame += r.status;
-    frame += line;
+    std::string frame;
+    try {
+      TaskOptions topts;
+      if (options.keep_runs)
+        topts.run_dir = (fs::path(options.out_dir) / "runs" / ("task-" + std::to_string(task))).string();
+      const TaskResult r = run_task(plan, static_cast<std::size_t>(task), topts);
+      const std::string line = csv_line(r.cells);
+      const FrameHead h{task, r.wall_seconds, static_cast<std::uint32_t>(r.status.size()),
+                        static_cast<std::uint32_t>(line.size())};
+      frame.assign(reinterpret_cast<const char*>(&h), sizeof h);
+      frame += r.status;
+      frame += line;
+    } catch (...) {
+      // never unwind into the parent's frames (its main, its atexit handlers): the task is recorded as crashed
+      ::_exit(70);
+    }
     if (!send_all(fd, frame.data(), frame.size())) ::_exit(0);  // the parent is gone
   }
 }
