@@ -71,6 +71,18 @@ int sweep_command(const SweepArgs& a) {
   if (plan_diags.ok()) plan = sweep::make_plan(spec, text, plan_diags);
   if (plan_diags.ok()) {
     const std::string fp = manifest_fingerprint(a.out_dir);
+    if (fp.empty() && !diags.ok()) {
+      // named with the other problems (run_sweep's prepare_directory refuses it too, before writing)
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(a.out_dir, ec)) {
+        const std::string n = e.path().filename().string();
+        if (n != "shards" && n != "sweep.yaml" && n != "base.yaml" && n != "runs" && n != "results.csv" &&
+            !(n[0] == '.' && n.find(".tmp-") != std::string::npos)) {
+          diags.add(a.out_dir, "", "is not a sweep directory (it holds " + n + "): choose another --out");
+          break;
+        }
+      }
+    }
     if (!fp.empty() && fp != plan.fingerprint)
       diags.add(a.out_dir, "",
                 "holds the results of another sweep (fingerprint " + fp + ", this one " + plan.fingerprint +
