@@ -6,7 +6,8 @@
 //   run_task()      the same task through sweep::run_task (its observer, the certificate-free metrics, the cells)
 //   sweep, N jobs   sweep::run_sweep over the whole map into a temporary directory: fork, pipes, journal, merge
 //
-// overhead per task = sweep wall per task (1 job) - run_task wall per task, and run_task - bare run.
+// overhead per task: of the pool = sweep wall per task (1 job) - the tasks' own wall inside it (its timing file);
+// of run_task = run_task - bare run, both timed one by one on the same tasks.
 // Run from a Release build:  ./build/bench/sweep_benchmark [--tasks N] [--duration S] [--sample K]
 //   --tasks N     a smaller map (k2 keeps 25 values, k1 ceil(N / 25)): default 1000
 //   --duration S  phases[0].duration of every task, s (default 4, the paper's Sequence 1)
@@ -19,6 +20,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -99,7 +101,7 @@ int main(int argc, char** argv) {
   }
   const fs::path tmp = tmpl;
   std::ostringstream quiet;
-  double wall[3] = {0, 0, 0};
+  double wall[3] = {0, 0, 0}, in_sweep_task = 0.0;
   std::size_t not_finished = 0;
   for (const int jobs : {1, 2}) {
     sweep::SweepOptions o;
@@ -109,6 +111,18 @@ int main(int argc, char** argv) {
     const sweep::SweepOutcome r = sweep::run_sweep(plan, o, quiet);
     wall[jobs] = r.wall_seconds;
     not_finished = r.not_finished;
+    if (jobs == 1) {
+      // the tasks' own wall times inside this sweep (its timing file): what the pool adds is the rest
+      std::ifstream timing(fs::path(o.out_dir) / "shards" / "timing-0-of-1.csv");
+      std::string line;
+      std::getline(timing, line);
+      std::size_t count = 0;
+      while (std::getline(timing, line)) {
+        in_sweep_task += std::strtod(line.c_str() + line.find(',') + 1, nullptr);
+        ++count;
+      }
+      if (count > 0) in_sweep_task /= static_cast<double>(count);
+    }
   }
   std::error_code ec;
   fs::remove_all(tmp, ec);
@@ -121,11 +135,12 @@ int main(int argc, char** argv) {
   std::cout << fmt::format("{:<40} {:>12.3f}\n", "bare run() loop (sim::run wall only)", 1e3 * bare_loop);
   std::cout << fmt::format("{:<40} {:>12.3f}\n", "bare parse+validate+compile+run()", 1e3 * bare);
   std::cout << fmt::format("{:<40} {:>12.3f}\n", "run_task()", 1e3 * task);
+  std::cout << fmt::format("{:<40} {:>12.3f}\n", "run_task() inside the 1-job sweep", 1e3 * in_sweep_task);
   std::cout << fmt::format("{:<40} {:>12.3f}\n", "sweep, 1 job (wall / tasks)", 1e3 * wall[1] / n);
   std::cout << fmt::format("{:<40} {:>12.3f}\n", "sweep, 2 jobs (wall / tasks)", 1e3 * wall[2] / n);
-  std::cout << fmt::format("overhead per task: sweep (1 job) - run_task = {:.3f} ms; run_task - bare = {:.3f} ms; "
-                           "sweep (1 job) - bare = {:.3f} ms\n",
-                           1e3 * (wall[1] / n - task), 1e3 * (task - bare), 1e3 * (wall[1] / n - bare));
+  std::cout << fmt::format("overhead per task: of the pool (sweep wall / tasks - run_task inside it) = {:.3f} ms; "
+                           "of run_task over a bare run (one by one) = {:.3f} ms\n",
+                           1e3 * (wall[1] / n - in_sweep_task), 1e3 * (task - bare));
   std::cout << fmt::format("tasks/s per core: {:.1f} (1 job), {:.1f} (2 jobs); speedup 1 -> 2 jobs: {:.2f}x\n",
                            n / wall[1], n / wall[2] / 2.0, wall[1] / wall[2]);
   return 0;
