@@ -4,6 +4,7 @@
 //   bind_sim.cpp       Model, Data (NumPy views), step, rollout
 //   py_controller.*    a Python object as a tentacle::Controller (the seam of control/controller.hpp)
 //   bind_run.cpp       run (in memory or into a run directory), run_many, Python observers
+//   bind_sweep.cpp     sweeps: the plan and its tasks, the CLI's pool, the merge, the journal of the Python runners
 // The public API is the pure-Python package python/tentacle/ (docs/python.md).
 #include <pybind11/pybind11.h>
 
@@ -21,6 +22,7 @@ namespace py = pybind11;
 void bind_scenario(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_run(py::module_& m);
+void bind_sweep(py::module_& m);
 
 /// Problems as a Python list of (field, value, rule) tuples.
 py::list problems_list(const std::vector<Diagnostic>& items);

@@ -8,4 +8,5 @@ PYBIND11_MODULE(_tentacle, m) {
   tentacle::python::bind_scenario(m);
   tentacle::python::bind_sim(m);
   tentacle::python::bind_run(m);
+  tentacle::python::bind_sweep(m);
 }
