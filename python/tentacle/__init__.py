@@ -15,6 +15,9 @@ The C++ library from Python (docs/python.md), MuJoCo-style::
 Your own law: subclass tentacle.Controller (compute(t, readings) -> torque) and give a phase
 ``controller: {kind: external, rate_hz: ...}``. Units are SI; angles in rad; index 0 of a per-channel value
 is theta, 1 is q.
+
+Sweeps (docs/sweeps.md): ``tentacle.sweep("scenarios/sweeps/seq1_gain_map.yaml", client=None)`` runs every task of
+a sweep file on threads (or a dask.distributed.Client) and returns the results table as NumPy columns.
 """
 from ._tentacle import __version__, Status, Model, Data, Readings, step, rollout  # noqa: F401
 from ._tentacle import compile as _compile
@@ -23,6 +26,7 @@ from ._scenario import Scenario, Section, SectionList  # noqa: F401
 from ._controller import Controller, Observer  # noqa: F401
 from ._run import RunResult, run, run_many, SHAPE_COLUMNS  # noqa: F401
 from ._gains import check_gains, synthesize  # noqa: F401
+from ._sweep import SweepPlan, SweepResults, sweep, run_sweep, merge_sweep  # noqa: F401
 
 
 def compile(spec) -> Model:  # noqa: A001 (MuJoCo's and the C++ API's name)
@@ -36,5 +40,5 @@ def compile(spec) -> Model:  # noqa: A001 (MuJoCo's and the C++ API's name)
 __all__ = [
     "__version__", "Scenario", "Section", "SectionList", "ScenarioError", "Problem", "compile", "Model", "Data",
     "Readings", "Status", "step", "rollout", "run", "run_many", "RunResult", "SHAPE_COLUMNS", "Controller",
-    "Observer", "check_gains", "synthesize",
+    "Observer", "check_gains", "synthesize", "SweepPlan", "SweepResults", "sweep", "run_sweep", "merge_sweep",
 ]
