@@ -1,7 +1,14 @@
 #!/usr/bin/env python3
-"""Makes every figure of one tentacle run from its run directory alone (no re-run).
+"""Makes every figure of one tentacle run from its run directory alone (no re-run), or of one sweep from its
+sweep directory.
 
     /usr/bin/python3 build/python/tentacle_plot.py RUN_DIR [--format png,svg] [--out FIGDIR] [--max-snapshots N]
+    /usr/bin/python3 build/python/tentacle_plot.py SWEEP_DIR [--format png,svg] [--out FIGDIR] [--tolerance T]
+
+A sweep directory (`tentacle sweep --out DIR`: manifest.json and results.csv, no summary.json) gets the sweep
+figures of tentacle/plot/sweep.py (the k1 x k2 gain map, Monte Carlo histograms and success rates, the
+unmodelled term against M; docs/sweeps.md#figures); --tolerance is the Monte Carlo success band as a fraction of
+each run's initial error (default 0.02).
 
 Writes FIGDIR/<figure>.<format> (default FIGDIR = RUN_DIR/figures) and FIGDIR/manifest.json, which lists each
 figure with its title and axis labels, every figure skipped with the reason (its columns are absent), and the
@@ -61,11 +68,13 @@ def _import_package():
 
 def _parse(argv):
     p = argparse.ArgumentParser(prog="tentacle_plot", description=__doc__.split("\n\n")[0])
-    p.add_argument("run_dir", metavar="RUN_DIR", help="run directory written by the tentacle CLI")
+    p.add_argument("run_dir", metavar="RUN_DIR", help="run directory (or sweep directory) written by the tentacle CLI")
     p.add_argument("--format", default="png,svg", help="comma-separated list of png, svg, pdf (default png,svg)")
     p.add_argument("--out", metavar="FIGDIR", help="output directory (default RUN_DIR/figures)")
     p.add_argument("--max-snapshots", type=int, default=12, metavar="N",
                    help="at most N snapshots per arm figure, evenly spread, first and last kept (default 12)")
+    p.add_argument("--tolerance", type=float, default=0.02, metavar="T",
+                   help="sweeps: success when |final error| < T |initial error| (default 0.02)")
     args = p.parse_args(argv)
     from tentacle.plot.style import FORMATS
     fmts = [f.strip().lower() for f in args.format.split(",") if f.strip()]
@@ -74,6 +83,8 @@ def _parse(argv):
         p.error(f"--format = {args.format}: each entry must be one of {', '.join(FORMATS)}")
     if args.max_snapshots < 1:
         p.error(f"--max-snapshots = {args.max_snapshots}: must be >= 1")
+    if not args.tolerance > 0:
+        p.error(f"--tolerance = {args.tolerance}: must be > 0")
     args.formats = list(dict.fromkeys(fmts))
     return args
 
@@ -84,10 +95,18 @@ def main(argv=None):
     args = _parse(sys.argv[1:] if argv is None else argv)
     import tentacle.plot
     from tentacle.plot.rundir import RunDirError
+    from tentacle.plot.sweepdir import SweepDirError, is_sweep_dir
     try:
-        m = tentacle.plot.make_figures(args.run_dir, args.out, args.formats, args.max_snapshots)
+        if is_sweep_dir(args.run_dir):
+            from tentacle.plot.sweep import make_sweep_figures
+            m = make_sweep_figures(args.run_dir, args.out, args.formats, args.tolerance)
+        else:
+            m = tentacle.plot.make_figures(args.run_dir, args.out, args.formats, args.max_snapshots)
     except RunDirError as e:
         sys.stderr.write(f"tentacle_plot: invalid run directory: {e}\n")
+        return 2
+    except SweepDirError as e:
+        sys.stderr.write(f"tentacle_plot: invalid sweep directory: {e}\n")
         return 2
     except OSError as e:  # the figure directory cannot be created or written
         sys.stderr.write(f"tentacle_plot: --out = {args.out or os.path.join(args.run_dir, 'figures')}: "

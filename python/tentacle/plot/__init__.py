@@ -5,6 +5,9 @@ Modules:
   style       matplotlib set-up (Agg, deterministic output), titles, phase marks, saving + manifest
   arm         arm snapshots (Figs 6, 7, 10; Fig 14 for chain runs)
   series      time series: errors (Fig 8), phase portraits (Figs 9, 11), sensors (Figs 15-16), torque
+  sweepdir    reads and checks a sweep directory (manifest.json, results.csv, sweep.yaml, base.yaml)
+  sweep       sweep figures: the k1 x k2 gain map with the certificate regions, Monte Carlo histograms and
+              success rates, the unmodelled term against M (make_sweep_figures)
 
 The command line is python/tentacle_plot.py (`tentacle plot RUN_DIR`).
 """
