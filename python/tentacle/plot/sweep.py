@@ -191,7 +191,8 @@ def plot_monte_carlo(sw, writer, tolerance=0.02):
     if not sw.draws or sw.samples < 1:
         writer.skip("monte_carlo", "the sweep has no random draws")
         return
-    phases = [ph for ph in sw.phases if sw.has(f"final_error.{ph.name}")]
+    phases = [ph for ph in sw.phases if sw.has(f"final_error.{ph.name}")
+              and np.isfinite(sw.num(f"final_error.{ph.name}")).any()]  # uncontrolled phases have no error
     if not phases:
         writer.skip("monte_carlo", "no final_error.<phase> column (add final_error to the metrics)")
         return
