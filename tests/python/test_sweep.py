@@ -190,5 +190,5 @@ def test_dask_gives_the_same_bytes(tiny, reference, dask_client, tmp_path):
     r = tentacle.sweep(plan, client=dask_client, out=tmp_path / "dask")
     assert r.csv == reference.csv
     assert (tmp_path / "dask" / "results.csv").read_bytes() == reference.csv.encode()
-    # both workers took part
+    # the cluster had its two worker processes
     assert len(dask_client.scheduler_info()["workers"]) == 2

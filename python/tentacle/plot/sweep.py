@@ -149,7 +149,8 @@ def plot_gain_maps(sw, writer):
             if fb.size:
                 ax.plot(k1.values[fa], k2.values[fb], "x", color="tab:red", ms=5, mew=1.2)
                 handles.append(Line2D([], [], marker="x", color="tab:red", ls="", label="a run failed (not finished)"))
-            handles.append(Patch_grey())
+            if not np.isfinite(grid).all():
+                handles.append(Patch_grey())
             if k1.log:
                 ax.set_xscale("log")
             if k2.log:
@@ -259,7 +260,21 @@ def _plot_params(sw, writer, ph, tolerance):
     writer.save(fig, "monte_carlo_params")
 
 
+def _x_of_tasks(sw):
+    """(values, label, log) of the x axis of per-task plots: the sweep's one axis when it has one, else the task."""
+    if len(sw.axes) == 1:
+        a = sw.axes[0]
+        x = sw.num(a.path)
+        if np.isfinite(x).any():
+            pos = x[np.isfinite(x)]
+            log = a.log or (pos.min() > 0 and pos.max() / pos.min() > 20)
+            return x, a.path, log
+    return (sw.num("task") if sw.has("task") else np.arange(len(sw), dtype=float)), "task", False
+
+
 def plot_unmodelled(sw, writer):
+    from matplotlib.colors import LogNorm
+
     plt = _plt()
     phases = [ph for ph in sw.phases if sw.has(f"unmodelled.{ph.name}")
               and np.isfinite(sw.num(f"unmodelled.{ph.name}")).any()]
@@ -267,34 +282,64 @@ def plot_unmodelled(sw, writer):
         writer.skip("unmodelled", "no unmodelled.<phase> column with a value (add unmodelled to the metrics)")
         return
     finished = sw.finished()
-    task = sw.num("task") if sw.has("task") else np.arange(len(sw), dtype=float)
+    x, xlabel, xlog = _x_of_tasks(sw)
+    k1, k2 = _gain_axes(sw)
+    with_map = k1 is not None and k2 is not None
     n = len(phases)
-    fig, axs = plt.subplots(1, n, figsize=(5.2 * n + 0.6, 4.0), constrained_layout=True, squeeze=False)
-    for ax, ph in zip(axs[0], phases):
+    ncols = 2 if with_map else 1
+    fig, axs = plt.subplots(n, ncols, figsize=(6.0 * ncols + 0.4, 4.2 * n), constrained_layout=True, squeeze=False)
+    ylabel = r"empirical $M$: max $|\Delta h| / (|e| + |\dot e|)$"
+    for row, ph in enumerate(phases):
+        ax = axs[row][0]
         u = sw.num(f"unmodelled.{ph.name}")
         M_col = next((c for c in (f"phases[{ph.index}].controller.M", "controller.M") if sw.has(c)), None)
         M = sw.num(M_col) if M_col else np.full(len(sw), ph.M)
         has = np.isfinite(u)
-        ax.scatter(task[has & finished], u[has & finished], s=9, color="tab:blue", label="finished runs")
+        ax.scatter(x[has & finished], u[has & finished], s=9, color="tab:blue", label="finished runs")
         if (has & ~finished).any():
-            ax.scatter(task[has & ~finished], u[has & ~finished], s=14, marker="x", color="tab:red",
+            ax.scatter(x[has & ~finished], u[has & ~finished], s=14, marker="x", color="tab:red",
                        label="not finished")
         if np.isfinite(M).any():
             if M_col:
-                ax.scatter(task, M, s=6, marker="_", color="k", label=f"M assumed ({M_col})")
+                ax.scatter(x, M, s=6, marker="_", color="k", label=f"M assumed ({M_col})")
             else:
                 ax.axhline(ph.M, color="k", ls="--", lw=1.2, label=f"M assumed by check-gains = {ph.M:g}")
             within = np.isfinite(M) & has & (u <= M)
-            ax.set_title(f"{ph.name}: empirical <= M in {int(within.sum())}/{int(has.sum())} runs")
+            ax.set_title(f"{ph.name}: empirical <= M in {int(within.sum())} of {int(has.sum())} runs")
         else:
             ax.set_title(f"{ph.name}: (M unknown: no base.yaml)")
         if (u[has] > 0).all():
             ax.set_yscale("log")
-        ax.set_xlabel("task")
-        ax.set_ylabel(r"empirical $M$: max $|\Delta h| / (|e| + |\dot e|)$")
+        if xlog:
+            ax.set_xscale("log")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
         ax.legend(fontsize=7)
-    fig.suptitle(_title(sw, "the unmodelled term along each trajectory against the M the certificate assumed"),
-                 fontsize=9)
+        if with_map:
+            ax = axs[row][1]
+            grid = _grid(sw, k1, k2, np.where(has, u, np.nan), _nanmedian)
+            cmap = plt.get_cmap("magma").copy()
+            cmap.set_bad("0.82")
+            pos = grid[np.isfinite(grid) & (grid > 0)]
+            norm = LogNorm(vmin=pos.min(), vmax=pos.max()) if pos.size and pos.max() > pos.min() else None
+            mesh = ax.pcolormesh(_edges(k1.values, k1.log), _edges(k2.values, k2.log), np.ma.masked_invalid(grid),
+                                 cmap=cmap, norm=norm, shading="flat")
+            fig.colorbar(mesh, ax=ax, label="empirical $M$")
+            if math.isfinite(ph.M) and not M_col and len(k1.values) >= 2 and len(k2.values) >= 2 and pos.size \
+                    and pos.min() < ph.M < pos.max():
+                ax.contour(k1.values, k2.values, grid, levels=[ph.M], colors=["tab:cyan"], linewidths=1.8)
+                ax.plot([], [], color="tab:cyan", label=f"empirical = assumed M = {ph.M:g}")
+                ax.legend(fontsize=7, loc="upper right")
+            if k1.log:
+                ax.set_xscale("log")
+            if k2.log:
+                ax.set_yscale("log")
+            units = _GAIN_UNITS.get(ph.controller, ("", ""))
+            ax.set_xlabel(f"$k_1$ [{units[0]}]" if units[0] else "$k_1$")
+            ax.set_ylabel(f"$k_2$ [{units[1]}]" if units[1] else "$k_2$")
+            ax.set_title(f"{ph.name}: empirical M over the gains")
+            ax.grid(False)
+    fig.suptitle(_title(sw, "the unmodelled term along each run against the M check-gains assumed"), fontsize=9)
     writer.save(fig, "unmodelled")
 
 
