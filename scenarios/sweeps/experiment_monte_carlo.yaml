@@ -5,7 +5,8 @@
 # torque. `tentacle plot DIR` draws the histograms and the success rate (finished and |final error| below 2 % of
 # the phase's initial error).
 #   tentacle sweep scenarios/sweeps/experiment_monte_carlo.yaml --out exp-mc --jobs 2 && tentacle plot exp-mc
-# 200 tasks of 8250 steps on the chain: about 30 s on 2 cores here (0.27 s per task).
+# 200 tasks of 8250 steps on the chain: about a minute on 2 cores here (0.3 .. 1 s per task, film noise
+# costing the most).
 name: experiment_monte_carlo
 base: ../paper/experiment.yaml
 set:
@@ -24,7 +25,10 @@ random:
     - {path: plant.chain.motor.torque_constant, dist: normal, mean: 0.0302, std: 0.0015}
     - {path: plant.chain.motor.coulomb_friction, dist: uniform, low: 0.02, high: 0.1}
     - {path: plant.chain.motor.viscous_friction, dist: log_uniform, low: 5.0e-4, high: 2.0e-3}
-    # film noise on each reading (rad/m; the ADC's own quantisation is always there)
-    - {path: sensors.film.sampling.noise_std, dist: uniform, low: 0.0, high: 0.02}
+    # film noise on each reading (rad/m; the ADC's own quantisation is always there). Kept small: with
+    # noise_std = 1e-3 rad/m or more the chain's implicit step fails to converge in Step 2 (solver_failed at
+    # t = 4.45 .. 4.9 s; a uniform 0 .. 0.02 draw failed 181 of 200 runs), and noise makes each run slower
+    # (more substeps: 0.4 s at 1e-4, 0.8 .. 1 s at 3e-4 rad/m against 0.27 s without)
+    - {path: sensors.film.sampling.noise_std, dist: uniform, low: 0.0, high: 3.0e-4}
 seed: 2026
 metrics: [status, message, t_fail, initial_error, final_error, settling_time, peak_torque]

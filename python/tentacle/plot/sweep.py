@@ -6,10 +6,15 @@
                         regions (cert.<phase>.theta.printed / .corrected = 1) drawn as outlined, hatched areas.
                         With random draws too, a grid point shows the median over its samples, a certificate
                         region holds where it holds for every sample, and a cross means some sample failed.
-  monte_carlo           with random draws: histograms of each phase's final error and its success rate:
-                        status finished and |final error| < tolerance x |initial error| of the same task and
-                        phase (tolerance 0.02 by default: the 2 % band the settling time uses).
-  monte_carlo_params    with random draws: the final |error| of the first phase against each drawn parameter.
+  axis_metrics          with exactly one axis: each phase's settling time and final |error| along it, the failed
+                        runs marked (and their t_fail by status), and where the runs change from failed to
+                        finished (e.g. the controller rate at which a sampled law becomes stable).
+  monte_carlo           with random draws: histograms of each phase's final error and its success rate: the
+                        phase ran to its end (the run finished, or failed in a later phase: t_fail at or after
+                        the phase's end in base.yaml) and |final error| < tolerance x |initial error| of the
+                        same task and phase (tolerance 0.02 by default: the 2 % band the settling time uses).
+  monte_carlo_params    with random draws: the final |error| of the last controlled phase against each drawn
+                        parameter (a run that failed before its end at the bottom).
   unmodelled            with the unmodelled metric: the empirical bound of Assumption 1's term per task
                         (unmodelled.<phase>) against the M that check-gains assumed (base.yaml, or the column
                         controller.M when M is swept).
@@ -183,7 +188,7 @@ def _success(sw, ph, tolerance):
     else:
         band = np.full(len(sw), tolerance)
         text = f"|final error| < {tolerance:g}"
-    ok = sw.finished() & np.isfinite(fe) & (fe < band)
+    ok = sw.completed(ph) & np.isfinite(fe) & (fe < band)
     return ok, text
 
 
@@ -197,13 +202,13 @@ def plot_monte_carlo(sw, writer, tolerance=0.02):
     if not phases:
         writer.skip("monte_carlo", "no final_error.<phase> column (add final_error to the metrics)")
         return
-    finished = sw.finished()
     n = len(phases)
     fig, axs = plt.subplots(1, n, figsize=(4.6 * n + 0.6, 4.0), constrained_layout=True, squeeze=False)
     for ax, ph in zip(axs[0], phases):
         fe = sw.num(f"final_error.{ph.name}")
         ok, tol_text = _success(sw, ph, tolerance)
-        vals = fe[finished & np.isfinite(fe)]
+        completed = sw.completed(ph)
+        vals = fe[completed & np.isfinite(fe)]
         if sw.has(f"initial_error.{ph.name}"):
             band = tolerance * _nanmedian(np.abs(sw.num(f"initial_error.{ph.name}")))
             if math.isfinite(band):
@@ -211,28 +216,26 @@ def plot_monte_carlo(sw, writer, tolerance=0.02):
                            label=f"success band (median {tolerance:g} |initial error|)")
         if vals.size:
             ax.hist(vals, bins=max(10, min(60, int(np.sqrt(vals.size)) * 2)), color="tab:blue", alpha=0.8,
-                    label=f"finished runs ({vals.size})")
+                    label=f"runs that completed the phase ({vals.size})")
             ax.axvline(0.0, color="0.3", lw=0.8)
-        n_fail = int((~finished).sum())
+        n_fail = int((~completed).sum())
         rate = ok.mean() if len(ok) else 0.0
         ax.set_title(f"{ph.name}: success {100 * rate:.1f} % ({int(ok.sum())}/{len(ok)})"
-                     + (f", {n_fail} not finished" if n_fail else ""))
+                     + (f", {n_fail} failed in or before it" if n_fail else ""))
         ax.set_xlabel(f"final error of {ph.name} (the phase's error, as in summary.json)")
         ax.set_ylabel("runs")
-        ax.text(0.02, 0.97, f"success: finished and\n{tol_text}", transform=ax.transAxes, va="top", fontsize=7,
-                bbox=dict(facecolor="white", alpha=0.8, lw=0))
         ax.legend(loc="upper right", fontsize=7)
-    fig.suptitle(_title(sw, f"final error under parameter spread ({len(sw)} runs, draws: {', '.join(sw.draws)})"),
-                 fontsize=9)
+    fig.suptitle(_title(sw, f"final error under parameter spread ({len(sw)} runs, {len(sw.draws)} parameters "
+                            f"drawn)\nsuccess: the phase ran to its end and {tol_text}"), fontsize=9)
     writer.save(fig, "monte_carlo")
-    _plot_params(sw, writer, phases[-1] if len(phases) == 1 else phases[0], tolerance)
+    _plot_params(sw, writer, phases[-1], tolerance)  # the last phase: completed = the whole run finished
 
 
 def _plot_params(sw, writer, ph, tolerance):
     plt = _plt()
     fe = np.abs(sw.num(f"final_error.{ph.name}"))
     ok, tol_text = _success(sw, ph, tolerance)
-    finished = sw.finished()
+    finished = sw.completed(ph)
     n = len(sw.draws)
     cols = min(n, 3)
     rows = (n + cols - 1) // cols
@@ -247,7 +250,7 @@ def _plot_params(sw, writer, ph, tolerance):
         bad = finished & ~ok
         ax.scatter(x[bad], y[bad], s=8, color="tab:orange", label="finished, outside tolerance")
         ax.scatter(x[~finished], np.full(int((~finished).sum()), floor), s=14, marker="x", color="tab:red",
-                   label="not finished (at the floor)")
+                   label="failed in or before the phase (at the floor)")
         ax.set_yscale("log")
         ax.set_xlabel(d)
         ax.set_ylabel(f"|final error| {ph.name}")
@@ -267,7 +270,7 @@ def _x_of_tasks(sw):
         x = sw.num(a.path)
         if np.isfinite(x).any():
             pos = x[np.isfinite(x)]
-            log = a.log or (pos.min() > 0 and pos.max() / pos.min() > 20)
+            log = a.log or (pos.min() > 0 and pos.max() / pos.min() >= 10)
             return x, a.path, log
     return (sw.num("task") if sw.has("task") else np.arange(len(sw), dtype=float)), "task", False
 
@@ -343,6 +346,65 @@ def plot_unmodelled(sw, writer):
     writer.save(fig, "unmodelled")
 
 
+def plot_axis_metrics(sw, writer):
+    """One axis: each phase's settling time and final |error| along it, the failed runs marked at their t_fail."""
+    plt = _plt()
+    if len(sw.axes) != 1:
+        writer.skip("axis_metrics", "needs a sweep with exactly one axis")
+        return
+    a = sw.axes[0]
+    x, xlabel, xlog = _x_of_tasks(sw)
+    phases = [ph for ph in sw.phases if sw.has(f"final_error.{ph.name}")
+              and np.isfinite(sw.num(f"final_error.{ph.name}")).any()]
+    if not phases:
+        writer.skip("axis_metrics", "no final_error.<phase> column with a value")
+        return
+    finished = sw.finished()
+    panels = 3 if sw.has("t_fail") and (~finished).any() else 2
+    fig, axs = plt.subplots(panels, 1, figsize=(7.0, 2.6 * panels + 0.6), sharex=True, constrained_layout=True)
+    for ph in phases:
+        completed = sw.completed(ph)
+        st = sw.num(f"settling_time.{ph.name}")
+        fe = np.abs(sw.num(f"final_error.{ph.name}"))
+        axs[0].plot(x[completed], st[completed], "o-", ms=4, label=ph.name)
+        axs[1].plot(x[completed], fe[completed], "o-", ms=4, label=ph.name)
+        if (~completed).any():
+            axs[1].plot(x[~completed], fe[~completed], "x", color="tab:red", ms=7, mew=1.5)
+    axs[0].set_ylabel("2 % settling time [s]")
+    axs[0].set_ylim(bottom=0)
+    axs[0].ticklabel_format(axis="y", useOffset=False)
+    axs[1].set_ylabel("final |error|")
+    if (np.abs(sw.num(f"final_error.{phases[0].name}")) > 0).any():
+        axs[1].set_yscale("log")
+    axs[1].plot([], [], "x", color="tab:red", label="failed run (its error when it stopped)")
+    axs[0].legend(fontsize=7)
+    axs[1].legend(fontsize=7)
+    if panels == 3:
+        tf = sw.num("t_fail")
+        bad = ~finished
+        statuses = sw.text("status")
+        for st_name in sorted(set(statuses[bad])):
+            sel = bad & (statuses == st_name)
+            axs[2].plot(x[sel], tf[sel], "x", ms=7, mew=1.5, label=st_name)
+        axs[2].set_ylabel("t_fail [s]")
+        axs[2].set_yscale("log")
+        axs[2].legend(fontsize=7)
+    axs[-1].set_xlabel(xlabel)
+    if xlog:
+        axs[-1].set_xscale("log")
+    n_ok = int(finished.sum())
+    edge = ""
+    if 0 < n_ok < len(sw):
+        xs, ok = x[np.argsort(x)], finished[np.argsort(x)]
+        flips = np.nonzero(ok[1:] != ok[:-1])[0]
+        if len(flips) == 1:
+            k = flips[0]
+            edge = f"\nthe runs change from {'finished' if ok[k] else 'failed'} to " \
+                   f"{'finished' if ok[k + 1] else 'failed'} between {xs[k]:g} and {xs[k + 1]:g}"
+    fig.suptitle(_title(sw, f"metrics along {a.path}: {n_ok} of {len(sw)} runs finished{edge}"), fontsize=9)
+    writer.save(fig, "axis_metrics")
+
+
 class _Manifest:
     def __init__(self, sw):
         self.name = sw.name
@@ -370,6 +432,7 @@ def make_sweep_figures(sweep_dir, out=None, formats=("png", "svg"), tolerance=0.
     style.configure()
     writer = style.FigureWriter(outdir, fmts)
     plot_gain_maps(sw, writer)
+    plot_axis_metrics(sw, writer)
     plot_monte_carlo(sw, writer, tolerance)
     plot_unmodelled(sw, writer)
     writer.write_manifest(_Manifest(sw))

@@ -36,6 +36,7 @@ class SweepPhase:
     name: str
     controller: str      # theorem1 | theorem2 | none | external | "" (unknown)
     M: float             # the controller.M check-gains assumed (NaN when unknown)
+    t_end: float = float("nan")   # s, the phase's end in task 0's scenario (NaN when unknown)
 
 
 @dataclass
@@ -78,6 +79,15 @@ class Sweep:
         if "status" not in self.cells:
             return np.ones(len(self), dtype=bool)
         return self.text("status") == "finished"
+
+    def completed(self, phase):
+        """Boolean mask of the tasks that ran phase `phase` (a SweepPhase) to its end: finished, or failed
+        later (t_fail at or after the phase's end). Without the phase's end (no base.yaml): finished."""
+        done = self.finished()
+        if self.has("t_fail") and np.isfinite(phase.t_end):
+            tf = self.num("t_fail")
+            done = done | (np.isfinite(tf) & (tf >= phase.t_end * (1 - 1e-12)))
+        return done
 
     @property
     def status(self):  # the figure writer's manifest
@@ -126,6 +136,7 @@ def _phases(base, columns):
     phases = []
     if base and isinstance(base.get("phases"), list):
         top = base.get("controller") or {}
+        t = 0.0
         for k, p in enumerate(base["phases"]):
             p = p if isinstance(p, dict) else {}
             c = p.get("controller") if isinstance(p.get("controller"), dict) else top
@@ -133,7 +144,11 @@ def _phases(base, columns):
                 M = float(c.get("M", top.get("M", "nan")))
             except (TypeError, ValueError):
                 M = float("nan")
-            phases.append(SweepPhase(k, str(p.get("name", f"phase{k}")), str(c.get("kind", "")), M))
+            try:
+                t += float(p.get("duration"))
+            except (TypeError, ValueError):
+                t = float("nan")
+            phases.append(SweepPhase(k, str(p.get("name", f"phase{k}")), str(c.get("kind", "")), M, t))
         return phases
     # without base.yaml: the phase names from the per-phase columns, in order
     names = []
