@@ -30,7 +30,7 @@ from .sweepdir import load_sweep
 
 _K1 = re.compile(r"(^|\.)controller\.k1(\[0\])?$")
 _K2 = re.compile(r"(^|\.)controller\.k2(\[0\])?$")
-_TEXTURES = {"printed": ("k", "-", "////"), "corrected": ("tab:red", "--", "\\\\\\\\")}
+_TEXTURES = {"printed": ("k", "-", "////"), "corrected": ("red", "--", "\\\\\\\\")}
 _GAIN_UNITS = {"theorem1": ("N/rad", "N s/rad"), "theorem2": (r"N m$^2$/rad", r"N m$^2$ s/rad")}
 
 
@@ -86,8 +86,11 @@ def _overlay_certificates(ax, sw, ax1, ax2, phase, channel="theta"):
         holds = _grid(sw, ax1, ax2, sw.num(col), lambda v: float(np.all(v == 1)) if np.isfinite(v).all() else 0.0)
         some, every = bool((holds > 0.5).any()), bool((holds > 0.5).all())
         if some and not every and len(x) >= 2 and len(y) >= 2:
-            ax.contourf(x, y, holds, levels=[0.5, 1.5], colors="none", hatches=[hatch])
-            ax.contour(x, y, holds, levels=[0.5], colors=[color], linestyles=[ls], linewidths=1.6)
+            cs = ax.contourf(x, y, holds, levels=[0.5, 1.5], colors="none", hatches=[hatch])
+            for c in cs.collections:  # the hatch takes the region's colour
+                c.set_edgecolor(color)
+                c.set_linewidth(0)
+            ax.contour(x, y, holds, levels=[0.5], colors=[color], linestyles=[ls], linewidths=2.0)
         elif every:  # holds on the whole grid: hatch all of it
             ex, ey = _edges(x, ax1.log), _edges(y, ax2.log)
             ax.add_patch(Rectangle((ex[0], ey[0]), ex[-1] - ex[0], ey[-1] - ey[0], facecolor="none",
@@ -412,10 +415,11 @@ class _Manifest:
         self.warnings = sw.warnings
 
 
-def make_sweep_figures(sweep_dir, out=None, formats=("png", "svg"), tolerance=0.02):
+def make_sweep_figures(sweep_dir, out=None, formats=("png", "svg"), tolerance=0.02, dpi=None):
     """Makes every figure of a sweep directory, as ``tentacle plot SWEEP_DIR`` does, and returns its manifest
     (the dict written as FIGDIR/manifest.json). out: the figure directory (default SWEEP_DIR/figures);
-    tolerance: the Monte Carlo success band, a fraction of each run's initial error. Raises ValueError for a
+    tolerance: the Monte Carlo success band, a fraction of each run's initial error; dpi: of the PNGs (default
+    150). Raises ValueError for a
     bad format or tolerance, tentacle.plot.sweepdir.SweepDirError for a missing or invalid sweep directory."""
     import os
 
@@ -430,6 +434,10 @@ def make_sweep_figures(sweep_dir, out=None, formats=("png", "svg"), tolerance=0.
     outdir = out or os.path.join(sweep_dir, "figures")
     os.makedirs(outdir, exist_ok=True)
     style.configure()
+    if dpi:
+        import matplotlib
+
+        matplotlib.rcParams["savefig.dpi"] = dpi
     writer = style.FigureWriter(outdir, fmts)
     plot_gain_maps(sw, writer)
     plot_axis_metrics(sw, writer)
