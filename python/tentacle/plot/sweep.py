@@ -149,6 +149,7 @@ def plot_gain_maps(sw, writer):
             if scale == "log" and pos.size:
                 norm = LogNorm(vmin=max(pos.min(), pos.max() * 1e-8), vmax=pos.max())
                 grid = np.where(grid > 0, grid, np.nan)
+            ax.grid(False)
             mesh = ax.pcolormesh(_edges(k1.values, k1.log), _edges(k2.values, k2.log),
                                  np.ma.masked_invalid(grid), cmap=cmap, norm=norm, shading="flat")
             fig.colorbar(mesh, ax=ax, label=label)
@@ -328,6 +329,7 @@ def plot_unmodelled(sw, writer):
             cmap.set_bad("0.82")
             pos = grid[np.isfinite(grid) & (grid > 0)]
             norm = LogNorm(vmin=pos.min(), vmax=pos.max()) if pos.size and pos.max() > pos.min() else None
+            ax.grid(False)
             mesh = ax.pcolormesh(_edges(k1.values, k1.log), _edges(k2.values, k2.log), np.ma.masked_invalid(grid),
                                  cmap=cmap, norm=norm, shading="flat")
             fig.colorbar(mesh, ax=ax, label="empirical $M$")
