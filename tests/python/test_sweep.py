@@ -192,3 +192,52 @@ def test_dask_gives_the_same_bytes(tiny, reference, dask_client, tmp_path):
     assert (tmp_path / "dask" / "results.csv").read_bytes() == reference.csv.encode()
     # the cluster had its two worker processes
     assert len(dask_client.scheduler_info()["workers"]) == 2
+
+
+SLOW = """set:
+  output.snapshots: []
+  phases[0].duration: 0.2
+  integrator.dt: 1.0e-5
+axes:
+  - {path: controller.k1, linspace: [10, 30, 12]}
+metrics: [status, final_error]
+"""
+
+_INTERRUPTED = """import sys, tentacle
+try:
+    if sys.argv[1] == "threads":
+        tentacle.sweep(sys.argv[2], threads=1, out=sys.argv[3])
+    else:
+        tentacle.run_sweep(sys.argv[2], sys.argv[3], jobs=1)
+    print("completed")
+except KeyboardInterrupt:
+    print("interrupted")
+"""
+
+
+@pytest.mark.parametrize("runner", ["threads", "pool"])
+def test_ctrl_c_stops_and_a_rerun_resumes(runner, tmp_path):
+    import signal
+    import sys
+    import time
+
+    sweep = tmp_path / "slow.yaml"
+    sweep.write_text(SLOW)
+    out = tmp_path / "out"
+    journal = out / "shards" / "shard-0-of-1.csv"
+    p = subprocess.Popen([sys.executable, "-c", _INTERRUPTED, runner, str(sweep), str(out)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=os.environ)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and p.poll() is None:  # a first task recorded (header lines + one)
+        if journal.is_file() and len(journal.read_text().splitlines()) >= 3:
+            break
+        time.sleep(0.02)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 0 and stdout.strip() == "interrupted", stderr
+    done = len(journal.read_text().splitlines()) - 2
+    assert 1 <= done < 12 and not (out / "results.csv").exists()
+    # the rerun runs only the rest, and the table is the one of an uninterrupted run
+    again = tentacle.sweep(str(sweep), threads=2, out=out)
+    assert len(journal.read_text().splitlines()) - 2 == 12
+    assert again.csv == tentacle.sweep(str(sweep), threads=2).csv
