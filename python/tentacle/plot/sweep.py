@@ -2,7 +2,7 @@
 
   gain_map_<phase>      with two crossed axes over controller.k1 and controller.k2: the k1 x k2 plane coloured
                         by the 2 % settling time (left) and the final |error| (right); grid points where a run
-                        failed (status not finished) are crossed; the printed and the corrected certificate
+                        failed in or before the phase are crossed; the printed and the corrected certificate
                         regions (cert.<phase>.theta.printed / .corrected = 1) drawn as outlined, hatched areas.
                         With random draws too, a grid point shows the median over its samples, a certificate
                         region holds where it holds for every sample, and a cross means some sample failed.
@@ -119,13 +119,13 @@ def plot_gain_maps(sw, writer):
     if len(k1.values) * len(k2.values) < 1:
         writer.skip("gain_map", "the k1 and k2 columns hold no numbers")
         return
-    finished = sw.finished()
     made = False
     for ph in sw.phases:
         st_col, fe_col = f"settling_time.{ph.name}", f"final_error.{ph.name}"
-        if not sw.has(st_col) and not sw.has(fe_col):
-            continue
+        if not any(sw.has(c) and np.isfinite(sw.num(c)).any() for c in (st_col, fe_col)):
+            continue  # not in the metrics, or an uncontrolled phase (no error)
         made = True
+        finished = sw.completed(ph)  # ran this phase to its end
         units = _GAIN_UNITS.get(ph.controller, ("", ""))
         fig, axs = plt.subplots(1, 2, figsize=(11.5, 5.2), constrained_layout=True)
         fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))  # room for the legend below
@@ -157,9 +157,9 @@ def plot_gain_maps(sw, writer):
             fb, fa = np.nonzero(failed > 0.5)
             if fb.size:
                 ax.plot(k1.values[fa], k2.values[fb], "x", color="tab:red", ms=5, mew=1.2)
-                handles.append(Line2D([], [], marker="x", color="tab:red", ls="", label="a run failed (not finished)"))
+                handles.append(Line2D([], [], marker="x", color="tab:red", ls="", label="a run failed in or before the phase"))
             if not np.isfinite(grid).all():
-                handles.append(Patch_grey())
+                handles.append(_no_run_patch())
             if k1.log:
                 ax.set_xscale("log")
             if k2.log:
@@ -174,10 +174,10 @@ def plot_gain_maps(sw, writer):
                                 + (f", M = {ph.M:g}" if math.isfinite(ph.M) else "")))
         writer.save(fig, f"gain_map_{ph.name}")
     if not made:
-        writer.skip("gain_map", "no settling_time.<phase> or final_error.<phase> column (metrics)")
+        writer.skip("gain_map", "no settling_time.<phase> or final_error.<phase> column with a value (metrics)")
 
 
-def Patch_grey():  # noqa: N802 (a legend entry, like matplotlib's Patch)
+def _no_run_patch():
     from matplotlib.patches import Patch
 
     return Patch(facecolor="0.82", edgecolor="0.6", label="no finished run / never settled")
