@@ -256,6 +256,7 @@ def _plot_params(sw, writer, ph, tolerance):
         ax.scatter(x[~finished], np.full(int((~finished).sum()), floor), s=14, marker="x", color="tab:red",
                    label="failed in or before the phase (at the floor)")
         ax.set_yscale("log")
+        ax.locator_params(axis="x", nbins=5)
         ax.set_xlabel(d)
         ax.set_ylabel(f"|final error| {ph.name}")
         if k == 0:
