@@ -53,16 +53,17 @@ def test_fake_monte_carlo_success_rate(tmp_path):
     m = make_sweep_figures(d, formats=["png", "svg"], tolerance=0.02)
     assert _names(m) == ["monte_carlo", "monte_carlo_params", "unmodelled"]
     _check_files(m["out"], m)
-    # the title states the rate: the runs that completed the phase with |final| < 0.02 |initial|
+    # the success rate: the runs that completed the phase with |final| < 0.02 |initial| (manifest.json has it)
     sw = load_sweep(d)
     import numpy as np
 
     fe, e0 = np.abs(sw.num("final_error.step1")), np.abs(sw.num("initial_error.step1"))
     ok = int(((fe < 0.02 * e0) & (sw.text("status") == "finished")).sum())
-    mc = next(f for f in m["figures"] if f["name"] == "monte_carlo")
-    assert mc["title"].startswith("fake_monte_carlo: final error") and "0.02 |initial error|" in mc["title"]
-    # the per-axes title of step1 carries "success X % (ok/60)"; it is not in the manifest: recompute it here
-    assert 0 < ok < 60
+    with open(os.path.join(m["out"], "manifest.json")) as f:
+        mc = next(f for f in json.load(f)["figures"] if f["name"] == "monte_carlo")
+    assert "0.02 |initial error|" in mc["title"]
+    assert mc["success"]["step1"]["success"] == ok and mc["success"]["step1"]["runs"] == 60 and 0 < ok < 60
+    assert mc["success"]["step1"]["completed"] == 59  # task 7 diverged (make_fake_sweep.py)
 
 
 def test_a_broken_sweep_directory_names_every_problem(tmp_path):

@@ -13,6 +13,7 @@
                         phase ran to its end (the run finished, or failed in a later phase: t_fail at or after
                         the phase's end in base.yaml) and |final error| < tolerance x |initial error| of the
                         same task and phase (tolerance 0.02 by default: the 2 % band the settling time uses).
+                        The counts are also in FIGDIR/manifest.json (the figure's "success": per phase).
   monte_carlo_params    with random draws: the final |error| of the last controlled phase against each drawn
                         parameter (a run that failed before its end at the bottom).
   unmodelled            with the unmodelled metric: the empirical bound of Assumption 1's term per task
@@ -207,6 +208,7 @@ def plot_monte_carlo(sw, writer, tolerance=0.02):
         writer.skip("monte_carlo", "no final_error.<phase> column (add final_error to the metrics)")
         return
     n = len(phases)
+    success = {}
     fig, axs = plt.subplots(1, n, figsize=(4.6 * n + 0.6, 4.0), constrained_layout=True, squeeze=False)
     for ax, ph in zip(axs[0], phases):
         fe = sw.num(f"final_error.{ph.name}")
@@ -224,6 +226,8 @@ def plot_monte_carlo(sw, writer, tolerance=0.02):
             ax.axvline(0.0, color="0.3", lw=0.8)
         n_fail = int((~completed).sum())
         rate = ok.mean() if len(ok) else 0.0
+        success[ph.name] = {"success": int(ok.sum()), "runs": len(ok), "rate": float(rate),
+                            "completed": int(completed.sum()), "rule": f"phase ran to its end and {tol_text}"}
         ax.set_title(f"{ph.name}: success {100 * rate:.1f} % ({int(ok.sum())}/{len(ok)})"
                      + (f", {n_fail} failed in or before it" if n_fail else ""))
         ax.set_xlabel(f"final error of {ph.name} (the phase's error, as in summary.json)")
@@ -232,6 +236,7 @@ def plot_monte_carlo(sw, writer, tolerance=0.02):
     fig.suptitle(_title(sw, f"final error under parameter spread ({len(sw)} runs, {len(sw.draws)} parameters "
                             f"drawn)\nsuccess: the phase ran to its end and {tol_text}"), fontsize=9)
     writer.save(fig, "monte_carlo")
+    writer.figures[-1]["success"] = success  # per phase, in FIGDIR/manifest.json
     _plot_params(sw, writer, phases[-1], tolerance)  # the last phase: completed = the whole run finished
 
 
