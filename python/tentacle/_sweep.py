@@ -150,16 +150,26 @@ def _dask_task(state, index):
 
 def _on_threads(plan, todo, threads, record):
     with ThreadPoolExecutor(max_workers=threads) as pool:
-        futures = {}
+        futures, recorded = {}, set()
         try:
             for i in todo:
                 futures[pool.submit(_timed, plan, i)] = i
             for f in as_completed(futures):
                 line, wall = f.result()
                 record(futures[f], line, wall)
+                recorded.add(f)
         except BaseException:
+            # Ctrl-C or a failure: no new task starts; the running ones finish and are recorded (a second
+            # Ctrl-C while they finish stops at once)
             for f in futures:
-                f.cancel()  # Ctrl-C or a failure: the running tasks finish, no new one starts
+                f.cancel()
+            for f in futures:
+                if f not in recorded and not f.cancelled():
+                    try:
+                        line, wall = f.result()
+                    except Exception:  # noqa: BLE001 (the first error is the one raised)
+                        continue
+                    record(futures[f], line, wall)
             raise
 
 
