@@ -241,3 +241,18 @@ def test_ctrl_c_stops_and_a_rerun_resumes(runner, tmp_path):
     again = tentacle.sweep(str(sweep), threads=2, out=out)
     assert len(journal.read_text().splitlines()) - 2 == 12
     assert again.csv == tentacle.sweep(str(sweep), threads=2).csv
+
+
+def test_run_task_releases_the_gil(tmp_path):
+    """While a task runs on another thread, this thread runs Python (the GIL is released for the whole task)."""
+    import threading
+
+    plan = tentacle.SweepPlan.from_text(SLOW.replace("phases[0].duration: 0.2", "phases[0].duration: 1.0"),
+                                        str(tmp_path), "slow")
+    t = threading.Thread(target=plan.run_task, args=(0,))
+    count = 0
+    t.start()
+    while t.is_alive():
+        count += 1
+    t.join()
+    assert count > 10000, count  # with the GIL held for the task, this loop would hardly run
