@@ -3,7 +3,7 @@
 # final error and peak torque, the printed and the corrected certificates of check-gains (at M = 10, the
 # scenario's controller.M) and the empirical size of the unmodelled term along the trajectory.
 #   tentacle sweep scenarios/sweeps/seq1_gain_map.yaml --out seq1-map --jobs 2 && tentacle plot seq1-map
-# 31 x 21 = 651 tasks of 4000 steps each: about 10 s on 2 cores here (a few ms per task; the certificate's alpha
+# 31 x 21 = 651 tasks of 4000 steps each: about 12 s on 2 cores here (a few ms per task; the certificate's alpha
 # grid costs about as much as the run). Raise the counts for a finer map: the time grows with their product.
 name: seq1_gain_map
 base: ../paper/seq1.yaml
