@@ -12,6 +12,8 @@
 //   --tasks N     a smaller map (k2 keeps 25 values, k1 ceil(N / 25)): default 1000
 //   --duration S  phases[0].duration of every task, s (default 4, the paper's Sequence 1)
 //   --sample K    tasks timed one by one for the bare run() and run_task() rows (default 50, spread over the map)
+//   --metrics M   the metric list (default "status, t_fail, final_error, settling_time, peak_torque"; the shipped map
+//                 scenarios/sweeps/seq1_gain_map.yaml adds "initial_error, certificate, unmodelled")
 // Note the machine load (uptime) with the numbers: they are wall clock.
 #include <fmt/format.h>
 #include <unistd.h>
@@ -41,7 +43,7 @@ namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::string gain_map(std::size_t n_k1, std::size_t n_k2, double duration) {
+std::string gain_map(std::size_t n_k1, std::size_t n_k2, double duration, const std::string& metrics) {
   return fmt::format(R"(name: seq1_gain_map_bench
 set:
   phases[0].duration: {}
@@ -49,9 +51,9 @@ set:
 axes:
   - {{path: controller.k1, linspace: [1, 60, {}]}}
   - {{path: controller.k2, linspace: [1, 30, {}]}}
-metrics: [status, t_fail, final_error, settling_time, peak_torque]
+metrics: [{}]
 )",
-                     duration, n_k1, n_k2);
+                     duration, n_k1, n_k2, metrics);
 }
 
 }  // namespace
@@ -59,18 +61,20 @@ metrics: [status, t_fail, final_error, settling_time, peak_torque]
 int main(int argc, char** argv) {
   std::size_t tasks = 1000, sample = 50;
   double duration = 4.0;
+  std::string metrics = "status, t_fail, final_error, settling_time, peak_torque";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--tasks" && i + 1 < argc) tasks = std::strtoul(argv[++i], nullptr, 10);
     else if (a == "--duration" && i + 1 < argc) duration = std::strtod(argv[++i], nullptr);
     else if (a == "--sample" && i + 1 < argc) sample = std::strtoul(argv[++i], nullptr, 10);
+    else if (a == "--metrics" && i + 1 < argc) metrics = argv[++i];
     else {
-      std::cerr << "usage: sweep_benchmark [--tasks N] [--duration S] [--sample K]\n";
+      std::cerr << "usage: sweep_benchmark [--tasks N] [--duration S] [--sample K] [--metrics 'status, certificate']\n";
       return 2;
     }
   }
   const std::size_t n_k2 = 25, n_k1 = std::max<std::size_t>(1, (tasks + n_k2 - 1) / n_k2);
-  const sweep::SweepPlan plan = sweep::plan_from_text(gain_map(n_k1, n_k2, duration), "", "bench");
+  const sweep::SweepPlan plan = sweep::plan_from_text(gain_map(n_k1, n_k2, duration, metrics), "", "bench");
   sample = std::clamp<std::size_t>(sample, 1, plan.n_tasks);
   std::vector<std::size_t> picks;
   for (std::size_t k = 0; k < sample; ++k) picks.push_back(k * plan.n_tasks / sample);
@@ -129,8 +133,8 @@ int main(int argc, char** argv) {
 
   const double n = static_cast<double>(plan.n_tasks);
   std::cout << fmt::format("sweep benchmark: {} tasks ({} x {} gain map of Sequence 1, {} s each; {} not finished), "
-                           "{} tasks timed one by one\n",
-                           plan.n_tasks, n_k1, n_k2, duration, not_finished, picks.size());
+                           "{} tasks timed one by one; metrics [{}]\n",
+                           plan.n_tasks, n_k1, n_k2, duration, not_finished, picks.size(), metrics);
   std::cout << fmt::format("{:<40} {:>12}\n", "", "ms per task");
   std::cout << fmt::format("{:<40} {:>12.3f}\n", "bare run() loop (sim::run wall only)", 1e3 * bare_loop);
   std::cout << fmt::format("{:<40} {:>12.3f}\n", "bare parse+validate+compile+run()", 1e3 * bare);
