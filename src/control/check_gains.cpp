@@ -143,7 +143,7 @@ bool CheckGainsResult::corrected_hold() const {
   return std::all_of(checks.begin(), checks.end(), [](const ChannelCheck& c) { return c.corrected.holds(); });
 }
 
-CheckGainsResult check_gains(const ScenarioSpec& spec, std::optional<double> synth_gamma) {
+CheckGainsResult check_gains(const ScenarioSpec& spec, std::optional<double> synth_gamma, bool suggest) {
   if (synth_gamma && (!(*synth_gamma > 0.0) || !std::isfinite(*synth_gamma))) {
     throw std::invalid_argument("check_gains: expected a synthesis gamma > 0 and finite, got " +
                                 format_number(*synth_gamma));
@@ -158,7 +158,7 @@ CheckGainsResult check_gains(const ScenarioSpec& spec, std::optional<double> syn
     ChannelCheck c{t, certify(printed, t.inputs, r.grid), certify(corrected, t.inputs, r.grid),
                    reduced_poles(t1 ? 1 : 2, t.inputs), std::nullopt, std::nullopt};
     if (synth_gamma) c.synthesis = synthesize_gains(corrected, t.inputs, *synth_gamma);
-    if (!c.corrected.holds()) c.suggestion = synthesize_gains(corrected, t.inputs, kSuggestionGamma);
+    if (suggest && !c.corrected.holds()) c.suggestion = synthesize_gains(corrected, t.inputs, kSuggestionGamma);
     r.checks.push_back(std::move(c));
   }
   return r;

@@ -173,20 +173,13 @@ void run_and_fill(const SweepPlan& plan, const ScenarioSpec& spec, const TaskOpt
   std::map<std::pair<std::size_t, int>, ChannelCheck> checks;
   std::map<std::size_t, ReducedPoles> poles;  // theta channel, per phase
   if (want_cert) {
-    // check_gains' certificates (control/check_gains.hpp), without its gain suggestion for a failing corrected
-    // certificate (a synthesis: the larger part of check_gains' time, and no column reads it)
+    // without the gain suggestion for a failing corrected certificate (a synthesis: most of check_gains' time, and
+    // no column reads it)
     try {
-      const AlphaGrid grid;
-      for (const CertificateTarget& t : certificate_targets(spec)) {
-        const bool t1 = t.controller == ControllerKind::kTheorem1;
-        ChannelCheck ch{t,
-                        certify(t1 ? CertificateVariant::kTheorem1Printed : CertificateVariant::kTheorem2Printed,
-                                t.inputs, grid),
-                        certify(t1 ? CertificateVariant::kTheorem1Corrected : CertificateVariant::kTheorem2Corrected,
-                                t.inputs, grid),
-                        reduced_poles(t1 ? 1 : 2, t.inputs), std::nullopt, std::nullopt};
-        if (t.channel == 0) poles[t.phase_index] = ch.poles;
-        checks.emplace(std::make_pair(t.phase_index, t.channel), std::move(ch));
+      CheckGainsResult cg = check_gains(spec, std::nullopt, /*suggest=*/false);
+      for (auto& ch : cg.checks) {
+        if (ch.target.channel == 0) poles[ch.target.phase_index] = ch.poles;
+        checks.emplace(std::make_pair(ch.target.phase_index, ch.target.channel), std::move(ch));
       }
     } catch (const InputError&) {
       checks.clear();  // no certificate for this scenario: the cells stay empty

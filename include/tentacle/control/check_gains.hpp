@@ -71,7 +71,10 @@ struct CheckGainsResult {
 };
 
 /// Certifies every target of `spec`; with synth_gamma, also synthesises gains for that decay rate
-/// (1/s, > 0, else std::invalid_argument). Throws InputError as certificate_targets().
-CheckGainsResult check_gains(const ScenarioSpec& spec, std::optional<double> synth_gamma = std::nullopt);
+/// (1/s, > 0, else std::invalid_argument). `suggest` false leaves ChannelCheck::suggestion empty (its synthesis is
+/// most of the time a failing check takes: a sweep, which reads only the verdicts, skips it). Throws InputError
+/// as certificate_targets().
+CheckGainsResult check_gains(const ScenarioSpec& spec, std::optional<double> synth_gamma = std::nullopt,
+                             bool suggest = true);
 
 }  // namespace tentacle
