@@ -7,11 +7,13 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config clang libclang-rt-14-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libboost-dev
+  libcivetweb-dev civetweb
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-dev python3-matplotlib python3-numpy python3-yaml python3-pytest pybind11-dev
 )
 # the tests' own: Dask distributed (tentacle.sweep on a cluster) and Open MPI (mpirun driving sweep shards)
-if [ "${1:-}" = "--test" ]; then packages+=(python3-distributed openmpi-bin); fi
+# and Debian's Chromium for the viewer's browser tests (headless, software WebGL)
+if [ "${1:-}" = "--test" ]; then packages+=(python3-distributed openmpi-bin chromium); fi
 # optional: the MuJoCo comparison benchmark (bench/mujoco_chain_benchmark.cpp)
 if [ "${TENTACLE_WITH_MUJOCO:-0}" = "1" ]; then packages+=(libmujoco-dev); fi
 
