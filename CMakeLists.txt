@@ -78,6 +78,31 @@ set_target_properties(tentacle_sweep PROPERTIES EXPORT_NAME sweep OUTPUT_NAME te
 target_link_libraries(tentacle_sweep PUBLIC tentacle_io PRIVATE Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 tentacle_set_warnings(tentacle_sweep)
 
+# ---- tentacle::view: the browser viewer's server (recorded runs, live streaming, export; civetweb) ---------
+# civetweb: Debian's libcivetweb-dev (its CMake config needs the civetweb package too); else pkg-config
+file(GLOB TENTACLE_VIEW_SOURCES CONFIGURE_DEPENDS src/view/*.cpp)
+find_package(civetweb CONFIG QUIET)
+add_library(tentacle_view ${TENTACLE_VIEW_SOURCES})
+add_library(tentacle::view ALIAS tentacle_view)
+set_target_properties(tentacle_view PROPERTIES EXPORT_NAME view OUTPUT_NAME tentacle_view)
+if(TARGET civetweb::civetweb)
+  target_link_libraries(tentacle_view PRIVATE civetweb::civetweb)
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CIVETWEB REQUIRED civetweb)
+  target_include_directories(tentacle_view PRIVATE ${CIVETWEB_INCLUDE_DIRS})
+  target_link_libraries(tentacle_view PRIVATE ${CIVETWEB_LINK_LIBRARIES})
+endif()
+# the package config finds civetweb's config again for consumers of the static library
+if(TARGET civetweb::civetweb)
+  set(TENTACLE_FIND_CIVETWEB "find_dependency(civetweb CONFIG)")
+else()
+  set(TENTACLE_FIND_CIVETWEB "")
+endif()
+target_link_libraries(tentacle_view PUBLIC tentacle_io tentacle_rig Threads::Threads
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+tentacle_set_warnings(tentacle_view)
+
 # ---- the CLI ---------------------------------------------------------------------------------
 file(GLOB TENTACLE_CLI_SOURCES CONFIGURE_DEPENDS apps/tentacle/*.cpp)
 # `tentacle plot` from the build tree: the copy of the script beside the built package it imports (python/);
@@ -88,10 +113,12 @@ else()
   set(TENTACLE_PLOT_SCRIPT_BUILD ${CMAKE_CURRENT_SOURCE_DIR}/python/tentacle_plot.py)
 endif()
 add_executable(tentacle ${TENTACLE_CLI_SOURCES})
-target_link_libraries(tentacle PRIVATE tentacle_rig tentacle_sweep tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(tentacle PRIVATE tentacle_view tentacle_rig tentacle_sweep tentacle_io fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}"
   TENTACLE_PLOT_SCRIPT_BUILD="${TENTACLE_PLOT_SCRIPT_BUILD}"
-  TENTACLE_PLOT_SCRIPT_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/tentacle_plot.py")
+  TENTACLE_PLOT_SCRIPT_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/tentacle_plot.py"
+  TENTACLE_WEB_DIR_BUILD="${PROJECT_BINARY_DIR}/web"
+  TENTACLE_WEB_DIR_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/web")
 tentacle_set_warnings(tentacle)
 
 # ---- the Python package: build/python/tentacle/ (importable with PYTHONPATH=build/python) -----------
@@ -113,13 +140,16 @@ endif()
 
 # ---- install rules and package config ----------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS tentacle_core tentacle_io tentacle_rig tentacle_sweep EXPORT tentacleTargets
+install(TARGETS tentacle_core tentacle_io tentacle_rig tentacle_sweep tentacle_view EXPORT tentacleTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS tentacle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # the script of `tentacle plot`; it imports the package tentacle.plot, installed by python/CMakeLists.txt
 install(FILES python/tentacle_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle/scenarios)
+# the viewer's bundle (scripts/build-web.sh builds it into build/web), when built
+install(DIRECTORY ${PROJECT_BINARY_DIR}/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tentacle/web OPTIONAL
+  FILES_MATCHING PATTERN "*.html" PATTERN "*.js" PATTERN "*.css")
 install(EXPORT tentacleTargets NAMESPACE tentacle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
 configure_package_config_file(cmake/tentacleConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/tentacleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)

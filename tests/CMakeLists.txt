@@ -11,7 +11,7 @@ foreach(dir ${TENTACLE_TEST_DIRS})
     if(sources)
       set(exe tentacle_${layer}_tests)
       add_executable(${exe} ${sources})
-      target_link_libraries(${exe} PRIVATE tentacle_rig tentacle_sweep tentacle_io fmt::fmt nlohmann_json::nlohmann_json yaml-cpp GTest::gtest_main)
+      target_link_libraries(${exe} PRIVATE tentacle_view tentacle_rig tentacle_sweep tentacle_io fmt::fmt nlohmann_json::nlohmann_json yaml-cpp GTest::gtest_main)
       target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
       target_compile_definitions(${exe} PRIVATE
         TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

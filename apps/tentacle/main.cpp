@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "cmd_rig.hpp"
+#include "cmd_view.hpp"
 #include "signals.hpp"
 #include "tentacle/core/diagnostics.hpp"
 #include "tentacle/io/run_writer.hpp"
@@ -31,6 +32,17 @@ int main(int argc, char** argv) {
   run->add_flag("--plot", plot, "Also make the figures (tentacle plot DIR)");
   run->add_flag("--force", force,
                 "Replace an earlier run in the output directory (without it such a directory is refused, exit 2)");
+  cli::LiveViewArgs lva;
+  bool live_view = false;
+  auto* view_flag = run->add_flag("--view", live_view,
+                                  "Watch the run live in the browser viewer (prints its URL; serves until Ctrl-C)");
+  run->add_option("--view-port", lva.port, "The viewer's port (0: any free one)")->capture_default_str()->needs(view_flag);
+  run->add_option("--view-host", lva.host, "The viewer's IPv4 address")->capture_default_str()->needs(view_flag);
+  auto* speed_opt = run->add_option("--speed", lva.speed, "Live pacing: this many times real time (0.01..100)")
+                        ->capture_default_str()
+                        ->needs(view_flag);
+  run->add_flag("--as-fast", lva.as_fast, "Live: as fast as it goes (no pacing)")->needs(view_flag)->excludes(speed_opt);
+  run->add_flag("--paused", lva.paused, "Live: start paused at t = 0 (the page resumes or steps)")->needs(view_flag);
 
   // validate
   std::string vscenario;
@@ -58,6 +70,14 @@ int main(int argc, char** argv) {
   std::string run_dir;
   auto* plt = app.add_subcommand("plot", "Make the figures of a run directory (PNG and SVG, matplotlib)");
   plt->add_option("run_dir", run_dir, "Run directory written by tentacle run")->required();
+
+  // view
+  cli::ViewArgs va;
+  auto* viewc = app.add_subcommand("view", "Serve run directories to the browser viewer, or export them as one HTML page");
+  viewc->add_option("run_dirs", va.run_dirs, "Run directories written by tentacle run")->required();
+  viewc->add_option("--port", va.port, "TCP port (0: any free one, printed)")->capture_default_str();
+  viewc->add_option("--host", va.host, "IPv4 address to serve on (127.0.0.1: this machine only)")->capture_default_str();
+  viewc->add_option("--export", va.export_file, "Write one self-contained HTML page (opens from disk) instead of serving");
 
   // rig serve | rig control
   cli::RigServeArgs sa;
@@ -123,6 +143,7 @@ int main(int argc, char** argv) {
       return cli::kExitOk;
     }
     if (*plt) return cli::run_plot_script(run_dir);
+    if (*viewc) return cli::view_command(va);
     if (*serve) return cli::rig_serve_command(sa);
     if (*control) return cli::rig_control_command(ca);
     if (*chk)
@@ -137,6 +158,7 @@ int main(int argc, char** argv) {
       opts.force = force;
       // SIGINT/SIGTERM end the run at a step boundary, published with status "interrupted" (docs/outputs_safety.md)
       opts.stop = &cli::install_stop_handlers();
+      if (live_view) return cli::run_with_view(*spec, opts, lva, quiet);
       const RunOutcome r = run_to_directory(*spec, opts, std::cerr);
       if (r.status == RunStatus::kInterrupted) {
         const int sig = cli::stop_signal();
