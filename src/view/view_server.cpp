@@ -1,6 +1,11 @@
 #include "tentacle/view/view_server.hpp"
 
 #include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <civetweb.h>
 
 #include <atomic>
@@ -337,6 +342,23 @@ bool ViewServer::start(std::string& error) {
             "/index.html is missing): run bash scripts/build-web.sh";
     return false;
   }
+  // a port in use, named as such (civetweb only says it failed to set up its ports)
+  if (s.opts.port != 0) {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    int one = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(s.opts.port));
+    a.sin_addr = addr;
+    const bool in_use = bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE;
+    close(fd);
+    if (in_use) {
+      error = "cannot listen on " + s.opts.host + ":" + std::to_string(s.opts.port) +
+              ": the port is in use (another program listens there; --port 0 picks a free one)";
+      return false;
+    }
+  }
   mg_init_library(0);
   const std::string ports = s.opts.host + ":" + std::to_string(s.opts.port);
   const char* options[] = {"listening_ports", ports.c_str(), "num_threads", "16", "enable_directory_listing", "no",
@@ -357,7 +379,7 @@ bool ViewServer::start(std::string& error) {
   s.ctx = mg_start2(&init, &err);
   if (s.ctx == nullptr) {
     error = "cannot listen on " + ports + ": " + (text[0] ? std::string(text) : std::string("civetweb failed")) +
-            " (is the port in use? --port 0 picks a free one)";
+            " (--port 0 picks a free port)";
     return false;
   }
   mg_server_port sp[4];
