@@ -193,9 +193,9 @@ void LiveStream::on_start(const Model& m, const Data& d) {
 }
 
 void LiveStream::on_step(const Model& m, const Data& d) {
+  if (paused_ && step_budget_ > 0) --step_budget_;  // the step just taken was one of those asked for
   drain(d);
   if (paused_) {
-    if (step_budget_ > 0) --step_budget_;
     if (step_budget_ == 0) {
       wait_while_paused(m, d);
       return;
