@@ -401,9 +401,31 @@ void ViewServer::stop() {
   if (s.broadcaster.joinable()) {
     s.stopping.store(true);
     s.broadcaster.join();
+    // "going away" (1001) to every page: a browser answers with its close, which ends the connection at once
+    std::lock_guard<std::mutex> lock(s.clients_mutex);
+    const char going_away[2] = {static_cast<char>(0x03), static_cast<char>(0xe9)};
+    s.broadcast(MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE, std::string(going_away, 2));
   }
   if (s.ctx != nullptr) {
+    // civetweb's listener polls with a 2 s timeout before it sees the stop flag: connections to the port wake it
+    std::atomic<bool> stopped{false};
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(s.port));
+    inet_pton(AF_INET, s.opts.host == "0.0.0.0" ? "127.0.0.1" : s.opts.host.c_str(), &a.sin_addr);
+    std::thread waker([&stopped, a] {
+      while (!stopped.load()) {
+        const int fd = socket(AF_INET, SOCK_STREAM, 0);
+        if (fd >= 0) {
+          connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+          close(fd);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
     mg_stop(s.ctx);
+    stopped.store(true);
+    waker.join();
     s.ctx = nullptr;
   }
 }

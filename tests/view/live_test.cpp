@@ -155,6 +155,8 @@ TEST(LiveView, HandshakeChecksFramesCommandsAndTheEnd) {
   EXPECT_NE(late.next().data.find("\"end\""), std::string::npos);
 
   EXPECT_EQ(live.commands_csv(), "step,t,command,value\n0,0,step,3\n3,0.003,speed,2.5\n3,0.003,resume,\n");
+  ws.close_now();
+  late.close_now();
   server.stop();
 }
 

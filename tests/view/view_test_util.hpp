@@ -193,9 +193,17 @@ class WsClient {
       if (m.opcode == opcode && (needle.empty() || m.data.find(needle) != std::string::npos)) return m;
     }
   }
-  void send_text(const std::string& s) {
+  void send_text(const std::string& s) { send_frame(0x81, s); }
+  /// Sends a close frame and closes the socket (the server's connection then ends at once).
+  void close_now() {
+    if (fd_ < 0) return;
+    send_frame(0x88, std::string("\x03\xe8", 2));
+    close(fd_);
+    fd_ = -1;
+  }
+  void send_frame(int first_byte, const std::string& s) {
     std::string f;
-    f += static_cast<char>(0x81);
+    f += static_cast<char>(first_byte);
     if (s.size() < 126) {
       f += static_cast<char>(0x80 | s.size());
     } else {
