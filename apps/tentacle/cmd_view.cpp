@@ -105,7 +105,7 @@ int view_command(const ViewArgs& a) {
   return kExitOk;
 }
 
-int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs& a, bool quiet) {
+int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs& a, bool quiet, bool plot) {
   Diagnostics d;
   check_endpoint("--view-port", a.port, a.host, d);
   if (!(a.speed >= 0.01 && a.speed <= 100.0)) d.add("--speed", format_number(a.speed), "must be in 0.01..100");
@@ -160,10 +160,15 @@ int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs&
     std::cerr << "tentacle: " << spec.name << ": " << to_string(r.status) << " (" << r.message << "), t = " << r.t_end
               << " s, " << r.steps << " steps, " << r.wall_seconds << " s wall; wrote " << opts.out_dir << "/\n";
   }
+  int rc = r.exit_code;
+  if (plot) {
+    const int prc = run_plot_script(opts.out_dir);
+    if (rc == 0 && prc != 0) rc = prc;
+  }
   std::cerr << "tentacle run --view: the run has ended; still serving " << server.url() << " until Ctrl-C\n";
   if (opts.stop != nullptr) wait_for_stop(*opts.stop);
   server.stop();
-  return r.exit_code;
+  return rc;
 }
 
 }  // namespace tentacle::cli

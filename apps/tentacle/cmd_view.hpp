@@ -29,9 +29,10 @@ struct LiveViewArgs {
   bool paused = false;
 };
 
-/// `tentacle run --view`: serves the viewer, runs `spec` with the live stream, writes OUT/commands.csv, then keeps
-/// serving until SIGINT/SIGTERM. Returns the run's exit code (2 when the server cannot start: nothing is run).
-int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs& a, bool quiet);
+/// `tentacle run --view`: serves the viewer, runs `spec` with the live stream, writes OUT/commands.csv (and the
+/// figures with `plot`), then keeps serving until SIGINT/SIGTERM. Returns the run's exit code (2 when the server
+/// cannot start: nothing is run).
+int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs& a, bool quiet, bool plot);
 
 /// The viewer's bundle: $TENTACLE_WEB_DIR, else the build tree's build/web, else PREFIX/share/tentacle/web (the
 /// first that holds index.html); nullopt with `error` when none does.

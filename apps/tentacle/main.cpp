@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
       opts.force = force;
       // SIGINT/SIGTERM end the run at a step boundary, published with status "interrupted" (docs/outputs_safety.md)
       opts.stop = &cli::install_stop_handlers();
-      if (live_view) return cli::run_with_view(*spec, opts, lva, quiet);
+      if (live_view) return cli::run_with_view(*spec, opts, lva, quiet, plot);
       const RunOutcome r = run_to_directory(*spec, opts, std::cerr);
       if (r.status == RunStatus::kInterrupted) {
         const int sig = cli::stop_signal();
