@@ -123,6 +123,7 @@ int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs&
   lo.as_fast = a.as_fast;
   lo.start_paused = a.paused;
   lo.stop = opts.stop;
+  lo.end_on_finish = false;  // "end" once the directory is published and commands.csv written (below)
   view::LiveStream live(spec, *model, lo);
   view::ServerOptions so;
   so.host = a.host;
@@ -148,6 +149,7 @@ int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs&
       std::cerr << "warning: commands.csv holds the first " << lo.max_commands << " commands; "
                 << live.dropped_commands() << " more were applied but not logged\n";
   }
+  live.announce_end();
   if (r.status == RunStatus::kInterrupted) {
     const int sig = stop_signal();
     std::cerr << "tentacle: " << spec.name << ": interrupted by " << signal_name(sig) << " at t = " << r.t_end

@@ -215,13 +215,18 @@ void LiveStream::on_finish(const Model& m, const Data& d, const RunSummary& summ
   drain(d);
   paused_ = false;
   publish(m, d, summary.status);
-  LiveEvent e;
-  e.kind = LiveEvent::Kind::kEnd;
-  e.status = summary.status;
-  e.t = summary.t_end;
-  e.step = summary.steps;
-  events_.push(e);
+  end_.kind = LiveEvent::Kind::kEnd;
+  end_.status = summary.status;
+  end_.t = summary.t_end;
+  end_.step = summary.steps;
   finished_.store(true, std::memory_order_release);
+  if (opts_.end_on_finish) announce_end();
+}
+
+void LiveStream::announce_end() {
+  if (!finished() || end_sent_) return;
+  end_sent_ = true;
+  events_.push(end_);
 }
 
 std::string LiveStream::commands_csv() const {

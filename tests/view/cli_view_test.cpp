@@ -86,7 +86,9 @@ TEST_F(CliView, LiveRunEqualsPlainRunAndLogsTheCommands) {
   ws.send_text(R"({"type":"resume"})");
   EXPECT_EQ(nlohmann::json::parse(ws.next_matching(1, "\"ack\"").data)["step"], 5);
   EXPECT_NE(ws.next_matching(1, "\"end\"", 30.0).data.find("\"status\":\"ok\""), std::string::npos);
-  ASSERT_TRUE(wait_for(tmp.path() / "live" / "commands.csv", 20.0)) << live.err();
+  // "end" comes once the directory is published and the command log written
+  EXPECT_TRUE(fs::exists(tmp.path() / "live" / "summary.json"));
+  ASSERT_TRUE(fs::exists(tmp.path() / "live" / "commands.csv")) << live.err();
   ws.close_now();
   kill(live.pid(), SIGTERM);  // it serves on after the run until a signal
   EXPECT_EQ(live.wait(20.0), 0) << live.err();

@@ -41,6 +41,9 @@ struct LiveOptions {
   double display_hz = 30.0;  ///< frames handed to the server per second of wall time, > 0
   const std::atomic<bool>* stop = nullptr;  ///< true ends a pause (the run loop then stops the run)
   std::size_t max_commands = 65536;         ///< commands.csv rows kept (preallocated)
+  /// Send the page "end" from on_finish (true), or only when announce_end() is called (false: the CLI calls it
+  /// once the run directory is published and commands.csv written, so a page that reads them on "end" finds them).
+  bool end_on_finish = true;
 };
 
 enum class CommandKind : std::uint8_t { kPause, kResume, kStep, kSpeed };
@@ -97,6 +100,9 @@ class LiveStream final : public RunObserver {
   /// Pops the next event (single consumer: the server's broadcaster thread).
   bool pop_event(LiveEvent& out);
   [[nodiscard]] bool finished() const { return finished_.load(std::memory_order_acquire); }
+  /// Sends "end" (once; after on_finish, from the thread that ran the run). Done by on_finish itself unless
+  /// LiveOptions::end_on_finish is false.
+  void announce_end();
 
   // ---- after the run ----
   /// "step,t,command,value\n" and a row per applied command.
@@ -138,6 +144,8 @@ class LiveStream final : public RunObserver {
   std::unique_ptr<Slot[]> slots_;
   std::atomic<std::uint64_t> published_{0};  // frame number of the newest complete slot (slot = number & 1)
   std::atomic<bool> finished_{false};
+  LiveEvent end_{};
+  bool end_sent_ = false;
 
   bool paused_ = false;
   long long step_budget_ = 0;
