@@ -1,5 +1,6 @@
 #include "tentacle/view/tvf1.hpp"
 
+#include <bit>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
