@@ -1,0 +1,255 @@
+// One run's arm in the scene: a tube along the backbone (one BufferGeometry, its attributes rewritten in
+// place every frame), or the chain's vertebrae (an InstancedMesh), segment colours, locked segments greyed,
+// the angle sensors' weight spans and the films as translucent bands, the tip sphere, the tip path.
+// The frame of a point comes from its angles (include/tentacle/kinematics/backbone.hpp):
+//   t = (cos th sin q, cos q, sin th sin q), e_th = (-sin th, 0, cos th), e_q = (cos th cos q, -sin q, sin th cos q).
+import * as THREE from 'three';
+
+const RADIAL = 12;
+
+function segmentOf(segments, s) {
+  for (let k = 0; k < segments.length; ++k) if (s <= segments[k] + 1e-9) return k;
+  return segments.length - 1;
+}
+
+// a tube over the points [i0, i1] of the backbone, updated in place
+class Tube {
+  constructor(i0, i1, radius, material, colors) {
+    this.i0 = i0; this.i1 = i1; this.radius = radius;
+    const n = i1 - i0 + 1;
+    const g = new THREE.BufferGeometry();
+    this.pos = new Float32Array(n * RADIAL * 3);
+    this.nrm = new Float32Array(n * RADIAL * 3);
+    g.setAttribute('position', new THREE.BufferAttribute(this.pos, 3).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('normal', new THREE.BufferAttribute(this.nrm, 3).setUsage(THREE.DynamicDrawUsage));
+    if (colors) {
+      this.col = new Float32Array(n * RADIAL * 3);
+      g.setAttribute('color', new THREE.BufferAttribute(this.col, 3));
+    }
+    const idx = [];
+    for (let i = 0; i + 1 < n; ++i)
+      for (let j = 0; j < RADIAL; ++j) {
+        const a = i * RADIAL + j, b = i * RADIAL + (j + 1) % RADIAL, c = a + RADIAL, d = b + RADIAL;
+        idx.push(a, c, b, b, c, d);
+      }
+    g.setIndex(idx);
+    this.geometry = g;
+    this.mesh = new THREE.Mesh(g, material);
+    this.mesh.frustumCulled = false;
+  }
+  update(P3, A2) {
+    const { pos, nrm, radius } = this;
+    let v = 0;
+    for (let i = this.i0; i <= this.i1; ++i) {
+      const th = A2[2 * i], q = A2[2 * i + 1];
+      const ct = Math.cos(th), st = Math.sin(th), cq = Math.cos(q), sq = Math.sin(q);
+      const ax = -st, ay = 0, az = ct;                 // e_theta
+      const bx = ct * cq, by = -sq, bz = st * cq;      // e_q
+      const px = P3[3 * i], py = P3[3 * i + 1], pz = P3[3 * i + 2];
+      for (let j = 0; j < RADIAL; ++j) {
+        const phi = (2 * Math.PI * j) / RADIAL, c = Math.cos(phi), s = Math.sin(phi);
+        const nx = c * ax + s * bx, ny = c * ay + s * by, nz = c * az + s * bz;
+        nrm[v] = nx; nrm[v + 1] = ny; nrm[v + 2] = nz;
+        pos[v] = px + radius * nx; pos[v + 1] = py + radius * ny; pos[v + 2] = pz + radius * nz;
+        v += 3;
+      }
+    }
+    this.geometry.attributes.position.needsUpdate = true;
+    this.geometry.attributes.normal.needsUpdate = true;
+  }
+}
+
+export class ArmView {
+  // run: the run (data.js); index: its place in the overlay; colour: its THREE.Color
+  constructor(run, index, colour, flags) {
+    this.run = run; this.index = index; this.colour = colour;
+    const meta = run.meta;
+    this.group = new THREE.Group();
+    this.P = run.P;
+    this.pos = new Float32Array(run.P * 3);
+    this.ang = new Float32Array(run.P * 2);
+    this.length = meta.length || 1;
+    this.radius = meta.radius || this.length / 60;
+    this.segments = meta.segments && meta.segments.length ? meta.segments : [this.length];
+    this.chain = meta.plant === 'chain';
+    this.s = new Float32Array(run.P);
+    for (let i = 0; i < run.P; ++i) this.s[i] = run.P > 1 ? (this.length * i) / (run.P - 1) : 0;
+    this.segIndex = Array.from(this.s, s => segmentOf(this.segments, s));
+    this.phase = -1;
+    this._build(flags);
+  }
+
+  segmentColour(k, locked) {
+    const hsl = {}; this.colour.getHSL(hsl);
+    const c = new THREE.Color().setHSL(hsl.h, locked ? 0.05 : hsl.s, k % 2 === 0 ? 0.55 : 0.38);
+    return c;
+  }
+
+  _build() {
+    const run = this.run, meta = run.meta;
+    const P = run.P;
+    if (this.chain && P > 1) {
+      const nv = P - 1;
+      const d = this.length / nv;
+      const geo = new THREE.CylinderGeometry(this.radius, this.radius, d * 0.8, 16);
+      geo.rotateX(Math.PI / 2); // along +Z, then oriented per vertebra
+      this.vertebrae = new THREE.InstancedMesh(geo, new THREE.MeshStandardMaterial({ roughness: 0.6, metalness: 0.1 }), nv);
+      this.vertebrae.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      this.vertebrae.frustumCulled = false;
+      for (let j = 0; j < nv; ++j) this.vertebrae.setColorAt(j, this.segmentColour(this.segIndex[j], false));
+      this.group.add(this.vertebrae);
+      this._m = new THREE.Matrix4(); this._q = new THREE.Quaternion(); this._v = new THREE.Vector3();
+      this._sc = new THREE.Vector3(1, 1, 1); this._z = new THREE.Vector3(0, 0, 1); this._t = new THREE.Vector3();
+      // a thin backbone inside
+      this.tube = new Tube(0, P - 1, this.radius * 0.25, new THREE.MeshStandardMaterial({ color: 0x888888 }), false);
+    } else if (P > 1) {
+      this.tube = new Tube(0, P - 1, this.radius, new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.55, metalness: 0.05 }), true);
+    }
+    if (this.tube) this.group.add(this.tube.mesh);
+    // angle sensors: weight spans [xi - w/2, xi + w/2] as translucent bands
+    this.bands = [];
+    const sens = meta.sensors || {};
+    const w = sens.width || 0;
+    const bandMat = new THREE.MeshBasicMaterial({ color: 0x4ad0e8, transparent: true, opacity: 0.35, depthWrite: false });
+    for (const xi of sens.positions || []) this._addBand(xi - w / 2, xi + w / 2, this.radius * 1.5, bandMat);
+    const filmMat = new THREE.MeshBasicMaterial({ color: 0xffa040, transparent: true, opacity: 0.45, depthWrite: false });
+    for (const f of meta.films || []) this._addBand(f.s0, f.s1, this.radius * 1.35, filmMat);
+    // the tip: a magenta sphere on top of everything for the first run (the tests find it), the run colour else
+    const tipMat = new THREE.MeshBasicMaterial({ color: this.index === 0 ? 0xff00ff : this.colour, depthTest: false });
+    this.tip = new THREE.Mesh(new THREE.SphereGeometry(this.radius * 1.6, 16, 12), tipMat);
+    this.tip.renderOrder = 10;
+    this.group.add(this.tip);
+    // the tip path: the whole run's (recorded), or what has come so far (live)
+    const n = run.live ? 4096 : Math.max(run.F, 1);
+    this.pathPos = new Float32Array(n * 3);
+    this.pathGeo = new THREE.BufferGeometry();
+    this.pathGeo.setAttribute('position', new THREE.BufferAttribute(this.pathPos, 3).setUsage(THREE.DynamicDrawUsage));
+    this.path = new THREE.Line(this.pathGeo, new THREE.LineBasicMaterial({ color: this.colour, transparent: true, opacity: 0.7 }));
+    this.path.frustumCulled = false;
+    this.pathCount = 0;
+    if (!run.live) {
+      // from the series' tip columns when present (denser), else the snapshots' last point
+      const cx = run.column.get('tip_x'), cy = run.column.get('tip_y'), cz = run.column.get('tip_z');
+      if (cx !== undefined && run.R > 0) {
+        const stride = Math.max(1, Math.floor(run.R / 2000));
+        const m = Math.ceil(run.R / stride);
+        this.pathPos = new Float32Array(m * 3);
+        let k = 0;
+        for (let r = 0; r < run.R; r += stride) {
+          this.pathPos[k++] = run.series[r * run.C + cx]; this.pathPos[k++] = run.series[r * run.C + cy]; this.pathPos[k++] = run.series[r * run.C + cz];
+        }
+        this.pathGeo.setAttribute('position', new THREE.BufferAttribute(this.pathPos, 3));
+        this.pathCount = m;
+      } else {
+        for (let f = 0; f < run.F; ++f) for (let c = 0; c < 3; ++c) this.pathPos[3 * f + c] = run.positions[(f * P + P - 1) * 3 + c];
+        this.pathCount = run.F;
+      }
+      this.pathGeo.setDrawRange(0, this.pathCount);
+    } else this.pathGeo.setDrawRange(0, 0);
+    this.group.add(this.path);
+    this.target = this._buildTarget(meta);
+    if (this.target) this.group.add(this.target);
+  }
+
+  _addBand(s0, s1, radius, mat) {
+    const P = this.run.P;
+    let i0 = -1, i1 = -1;
+    for (let i = 0; i < P; ++i) if (this.s[i] >= s0 - 1e-9 && this.s[i] <= s1 + 1e-9) { if (i0 < 0) i0 = i; i1 = i; }
+    if (i0 < 0) return;
+    if (i1 === i0) { if (i1 + 1 < P) i1 += 1; else if (i0 > 0) i0 -= 1; else return; }
+    const t = new Tube(i0, i1, radius, mat, false);
+    t.mesh.renderOrder = 5;
+    this.bands.push(t);
+    this.group.add(t.mesh);
+  }
+
+  // the target as a ghost: meta.target.positions [[x,y,z],...] (or per phase: meta.target.phases[i].positions)
+  _buildTarget(meta) {
+    const tg = meta.target;
+    if (!tg) return null;
+    const lists = [];
+    if (Array.isArray(tg.positions)) lists.push(tg.positions);
+    if (Array.isArray(tg.phases)) for (const p of tg.phases) if (p && Array.isArray(p.positions)) lists.push(p.positions);
+    if (!lists.length) return null;
+    const g = new THREE.Group();
+    this.targetsByPhase = [];
+    for (const pts of lists) {
+      const v = pts.map(p => new THREE.Vector3(p[0], p[1], p[2]));
+      if (v.length < 2) { this.targetsByPhase.push(null); continue; }
+      const geo = new THREE.TubeGeometry(new THREE.CatmullRomCurve3(v), Math.max(8, v.length), this.radius * 0.8, 8, false);
+      const m = new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.18, depthWrite: false }));
+      g.add(m);
+      this.targetsByPhase.push(m);
+    }
+    return g;
+  }
+
+  setFlags(flags) {
+    for (const b of this.bands) b.mesh.visible = flags.sensors;
+    this.path.visible = flags.tipPath;
+    if (this.target) this.target.visible = flags.target;
+    if (this.vertebrae) this.vertebrae.visible = flags.vertebrae;
+  }
+
+  setPhase(ph) {
+    if (ph === this.phase) return;
+    this.phase = ph;
+    const phases = this.run.meta.phases || [];
+    const locked = new Set((phases[ph] && phases[ph].locked) || []); // 1-based segment indices
+    const n = this.P;
+    if (this.tube && this.tube.col) {
+      const col = this.tube.col;
+      for (let i = 0; i < n; ++i) {
+        const k = this.segIndex[i];
+        const c = this.segmentColour(k, locked.has(k + 1));
+        for (let j = 0; j < RADIAL; ++j) { const v = (i * RADIAL + j) * 3; col[v] = c.r; col[v + 1] = c.g; col[v + 2] = c.b; }
+      }
+      this.tube.geometry.attributes.color.needsUpdate = true;
+    }
+    if (this.vertebrae) {
+      for (let j = 0; j < n - 1; ++j) { const k = this.segIndex[j]; this.vertebrae.setColorAt(j, this.segmentColour(k, locked.has(k + 1))); }
+      this.vertebrae.instanceColor.needsUpdate = true;
+    }
+    if (this.targetsByPhase && this.targetsByPhase.length > 1)
+      this.targetsByPhase.forEach((m, i) => { if (m) m.visible = i === ph; });
+  }
+
+  // draw the shape in pos/ang (filled by the caller)
+  updateShape() {
+    const P = this.P, pos = this.pos, ang = this.ang;
+    if (P === 0) return;
+    if (this.tube) this.tube.update(pos, ang);
+    for (const b of this.bands) b.update(pos, ang);
+    if (this.vertebrae) {
+      for (let j = 0; j < P - 1; ++j) {
+        const th = ang[2 * j], q = ang[2 * j + 1];
+        this._t.set(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q));
+        this._q.setFromUnitVectors(this._z, this._t);
+        this._v.set((pos[3 * j] + pos[3 * j + 3]) / 2, (pos[3 * j + 1] + pos[3 * j + 4]) / 2, (pos[3 * j + 2] + pos[3 * j + 5]) / 2);
+        this._m.compose(this._v, this._q, this._sc);
+        this.vertebrae.setMatrixAt(j, this._m);
+      }
+      this.vertebrae.instanceMatrix.needsUpdate = true;
+    }
+    this.tip.position.set(pos[3 * P - 3], pos[3 * P - 2], pos[3 * P - 1]);
+  }
+
+  // live: append the tip to the path (grows by doubling)
+  appendPath() {
+    const P = this.P;
+    if (this.pathCount * 3 + 3 > this.pathPos.length) {
+      const b = new Float32Array(this.pathPos.length * 2); b.set(this.pathPos); this.pathPos = b;
+      this.pathGeo.setAttribute('position', new THREE.BufferAttribute(this.pathPos, 3).setUsage(THREE.DynamicDrawUsage));
+    }
+    this.pathPos.set(this.pos.subarray(3 * P - 3, 3 * P), this.pathCount * 3);
+    this.pathCount += 1;
+    this.pathGeo.attributes.position.needsUpdate = true;
+    this.pathGeo.setDrawRange(0, this.pathCount);
+  }
+
+  bounds(box) {
+    const run = this.run;
+    const p = run.positions;
+    for (let k = 0; k + 2 < p.length; k += 3) box.expandByPoint(new THREE.Vector3(p[k], p[k + 1], p[k + 2]));
+  }
+}
