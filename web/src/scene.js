@@ -57,7 +57,7 @@ export class Scene {
     const r = Math.max(size.x, size.y, size.z, 0.05) * 0.5;
     const fov = (this.camera.fov * Math.PI) / 180;
     const aspect = this.camera.aspect || 1;
-    const d = (r * 1.25) / Math.tan(fov / 2) / Math.min(1, aspect) + r;
+    const d = (r * 1.05) / Math.tan(fov / 2) / Math.min(1, aspect) + 0.5 * r;
     const dir = kind === 'xoz' ? new THREE.Vector3(0, -1, 0) : new THREE.Vector3(0.9, -1.2, 0.7).normalize();
     this.camera.position.copy(c).addScaledVector(dir, d);
     this.camera.near = d / 100; this.camera.far = d * 10;
