@@ -70,3 +70,19 @@ foreach(check EndsAsDocumented SensorsReadTheFreeInterval EnergyOrDecay Recorded
   set_tests_properties(conformance.${check} PROPERTIES TIMEOUT 900)
 endforeach()
 add_test(NAME conformance.harness COMMAND tentacle_conformance_suite --gtest_filter=ConformanceHarness.*)
+
+# The viewer's browser tests (tests/browser/*.test.mjs, node's test runner + playwright-core driving the system
+# Chromium on SwiftShader; docs/viewer.md). They need the web bundle in ${PROJECT_BINARY_DIR}/web
+# (bash scripts/build-web.sh) and Chromium (a test dependency: a missing browser fails them with a message).
+# One at a time: software WebGL takes both cores. Not under the sanitizer build (the browser is not the code under test).
+find_program(NODE node)
+if(NODE AND NOT TENTACLE_SANITIZE)
+  file(GLOB TENTACLE_BROWSER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.test.mjs)
+  foreach(file ${TENTACLE_BROWSER_TESTS})
+    get_filename_component(name ${file} NAME)
+    string(REGEX REPLACE "\\.test\\.mjs$" "" name ${name})
+    add_test(NAME browser.${name} COMMAND ${NODE} --test ${file} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(browser.${name} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT
+      "TENTACLE_CLI=$<TARGET_FILE:tentacle>;TENTACLE_SOURCE_DIR=${PROJECT_SOURCE_DIR};TENTACLE_WEB_DIR=${PROJECT_BINARY_DIR}/web")
+  endforeach()
+endif()

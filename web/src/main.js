@@ -268,6 +268,7 @@ class App {
     if (this.plots) this.plots.setTime(this.time);
     this.scene.render();
     hooks.frameCount += 1;
+    if (hooks.frameCount === 1 && hooks.timings) hooks.timings.firstFrame = performance.now();
   }
 
   tipScreen() {
@@ -353,6 +354,7 @@ async function start() {
   try {
     let runs = embeddedRuns();
     let live = null;
+    hooks.timings = { start: performance.now() };
     if (!runs) {
       runs = await fetchRuns();
       const token = new URLSearchParams(location.search).get('token');
@@ -361,7 +363,9 @@ async function start() {
         live = `${proto}//${location.host}/api/live?token=${encodeURIComponent(token)}`;
       }
     }
+    hooks.timings.loaded = performance.now();
     app = new App(runs, live);
+    hooks.timings.built = performance.now();
     hooks.runs = runs.map(r => r.meta);
     if (live) app.connectLive(live);
     hooks.live = !!live;

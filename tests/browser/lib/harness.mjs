@@ -57,7 +57,13 @@ export function startPrintingUrl(args, timeoutMs = 30000, env = {}) {
   });
 }
 
+function requireWeb() {
+  if (!fs.existsSync(path.join(WEB_DIR, 'index.html')))
+    throw new Error(`the viewer's web bundle is missing (${WEB_DIR}/index.html): run bash scripts/build-web.sh`);
+}
+
 export async function serve(runDirs) {
+  requireWeb();
   if (process.env.TENTACLE_VIEW_DEVSERVER === '1') { // developing the front end without the C++ server
     const { start } = await import('./devserver.mjs');
     return start(WEB_DIR, runDirs);
