@@ -3,8 +3,7 @@
 // a snapshot every 1/60 s, and the page load of the 8 s PDE run on loopback (navigation to the first rendered
 // frame). Prints a table.
 //   bash scripts/build-web.sh && node bench/viewer_benchmark.mjs [--seconds S] [--size WxH] [--repeat N]
-// env TENTACLE_CLI (default build/tentacle), TENTACLE_WEB_DIR (default build/web); TENTACLE_VIEW_DEVSERVER=1
-// serves with the tests' stand-in server instead of `tentacle view`.
+// env TENTACLE_CLI (default build/tentacle), TENTACLE_WEB_DIR (default build/web). Served by `tentacle view`.
 import os from 'node:os';
 import { makeRun, serve, launch, openViewer } from '../tests/browser/lib/harness.mjs';
 import { readRun } from '../tests/browser/lib/rundir.mjs';

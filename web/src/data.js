@@ -86,18 +86,21 @@ export function embeddedRuns() {
   return (doc.runs || []).map(r => makeRun(r.meta, decodeTVF1(base64ToBytes(r.frames_b64))));
 }
 
-// Served mode: /api/runs, then each run's meta and frames. An empty list (live mode) gives [].
+// Served mode: /api/runs, then each run's meta and frames. A live entry ({live: true}, `tentacle run --view`)
+// has a meta but no recorded frames: {runs: [], liveMeta}.
 export async function fetchRuns() {
   const q = tokenQuery();
   const list = await getJSON(`api/runs${q}`);
   const runs = [];
+  let liveMeta = null;
   for (const entry of list) {
     const meta = await getJSON(`api/runs/${entry.id}/meta${q}`);
+    if (entry.live) { liveMeta = meta; continue; }
     const r = await fetch(`api/runs/${entry.id}/frames${q}`);
     if (!r.ok) throw new Error(`GET frames of run ${entry.id}: HTTP ${r.status}`);
     runs.push(makeRun(meta, decodeTVF1(await r.arrayBuffer())));
   }
-  return runs;
+  return { runs, liveMeta };
 }
 
 // Live mode: a run that grows as frames arrive. capacity grows by doubling (amortised, not per frame).

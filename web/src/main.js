@@ -14,7 +14,7 @@ const RUN_COLOURS = ['#3d9be9', '#f0883e', '#56c271', '#d05ce3', '#e8d44a', '#e0
 const $ = id => document.getElementById(id);
 
 const hooks = {
-  ready: false, frameCount: 0, time: 0, runs: [], liveFrames: 0, lastLiveFrame: null, error: null,
+  ready: false, frameCount: 0, time: 0, runs: [], liveFrames: 0, lastLiveFrame: null, messages: [], error: null,
   setTime: t => app && app.setTime(t), play: () => app && app.play(), pause: () => app && app.pause(),
   tipScreen: () => (app ? app.tipScreen() : null), camera: () => (app ? app.cameraInfo() : null),
   preset: k => app && app.preset(k),
@@ -74,12 +74,19 @@ class App {
     let length = 0.1;
     for (const v of this.views) { v.bounds(box); length = Math.max(length, v.length); }
     box.expandByPoint(new THREE.Vector3(0, 0, 0));
-    if (this.live && box.isEmpty()) box.set(new THREE.Vector3(-length, -length, 0), new THREE.Vector3(length, length, length));
+    if (this.live) { // the arm's reach around its base (the shapes to come are unknown)
+      const v = this.views[0], L = v ? v.length : (this.liveMeta && this.liveMeta.length) || 1;
+      const b = v ? new THREE.Vector3(v.pos[0], v.pos[1], v.pos[2]) : new THREE.Vector3();
+      const planar = ((this.liveMeta && this.liveMeta.dimension) || (v && v.run.meta.dimension)) === 2;
+      box.set(b.clone().add(new THREE.Vector3(-L, planar ? 0 : -L, -L)), b.clone().add(new THREE.Vector3(L, planar ? 0 : L, L)));
+      length = L;
+    }
     this.scene.setBounds(box, length);
     this.buildCylinder();
     this.scene.resize();
     const first = this.runs[0];
-    this.scene.preset(first && first.meta.dimension === 3 ? '3d' : 'xoz');
+    const dim = first ? first.meta.dimension : this.liveMeta && this.liveMeta.dimension;
+    this.scene.preset(dim === 3 ? '3d' : 'xoz');
   }
 
   buildCylinder() {
@@ -93,7 +100,10 @@ class App {
     const dth = new THREE.Vector3(-Math.sin(th) * Math.sin(q), 0, Math.cos(th) * Math.sin(q));
     const dq = new THREE.Vector3(Math.cos(th) * Math.cos(q), -Math.sin(q), Math.sin(th) * Math.cos(q));
     let k = null;
-    for (const ph of [...(run.meta.phases || [])].reverse()) if (ph.controller === 'theorem2' && ph.target_kappa) { k = ph.target_kappa; break; }
+    for (const ph of [...(run.meta.phases || [])].reverse()) if (ph.controller === 'theorem2') {
+      k = ph.target_kappa || (ph.target && ph.target.kappa_tip) || null;
+      if (k) break;
+    }
     if (!k && run.meta.target && Array.isArray(run.meta.target.kappa)) k = run.meta.target.kappa;
     if (!k) { // the final snapshot's curvature at the base
       const f = run.F - 1, ds = run.meta.length / Math.max(P - 1, 1);
@@ -312,12 +322,12 @@ class App {
     }
     v.pos.set(run.positions); v.ang.set(run.angles);
     v.appendPath();
-    this.tEnd = Math.max(run.meta.t_end || 0, header.t);
+    this.tEnd = Math.max(run.meta.duration || 0, run.meta.t_end || 0, header.t);
     this.livePaused = !!header.paused;
     this.updateButtons();
     this.setTime(header.t);
     hooks.liveFrames += 1;
-    hooks.lastLiveFrame = { t: header.t, step: header.step, positions: Array.from(run.positions) };
+    hooks.lastLiveFrame = { t: header.t, step: header.step, paused: !!header.paused, status: header.status, positions: Array.from(run.positions) };
     if (!this.plots && run.R > 1) this.plots = new Plots($('plot-area'), $('extra'), this.runs, [RUN_COLOURS[0]]);
     const now = performance.now();
     if (this.plots && (!this.lastPlot || now - this.lastPlot > 500)) { this.plots.refresh(); this.lastPlot = now; }
@@ -334,6 +344,7 @@ class App {
         else if (m.type === 'end') { this.liveEnded = true; this.dirty = true; if (this.runs[0] && this.runs[0].current) this.runs[0].current.status = m.status; if (this.plots) this.plots.refresh(); }
         else if (m.type === 'error') console.warn(`tentacle live: ${m.message}`);
         hooks.lastMessage = m;
+        hooks.messages.push(m);
         return;
       }
       const { header, arrays } = decodeTVF1(ev.data);
@@ -355,18 +366,20 @@ async function start() {
     let runs = embeddedRuns();
     let live = null;
     hooks.timings = { start: performance.now() };
+    let liveMeta = null;
     if (!runs) {
-      runs = await fetchRuns();
+      ({ runs, liveMeta } = await fetchRuns());
       const token = new URLSearchParams(location.search).get('token');
-      if (runs.length === 0 && token) {
+      if (liveMeta) {
         const proto = location.protocol === 'https:' ? 'wss:' : 'ws:';
-        live = `${proto}//${location.host}/api/live?token=${encodeURIComponent(token)}`;
+        live = `${proto}//${location.host}/api/live?token=${encodeURIComponent(token || '')}`;
       }
     }
     hooks.timings.loaded = performance.now();
     app = new App(runs, live);
+    if (liveMeta) app.liveMeta = liveMeta;
     hooks.timings.built = performance.now();
-    hooks.runs = runs.map(r => r.meta);
+    hooks.runs = liveMeta ? [liveMeta] : runs.map(r => r.meta);
     if (live) app.connectLive(live);
     hooks.live = !!live;
     hooks.ready = true;

@@ -64,10 +64,6 @@ function requireWeb() {
 
 export async function serve(runDirs) {
   requireWeb();
-  if (process.env.TENTACLE_VIEW_DEVSERVER === '1') { // developing the front end without the C++ server
-    const { start } = await import('./devserver.mjs');
-    return start(WEB_DIR, runDirs);
-  }
   const s = await startPrintingUrl(['view', ...runDirs, '--port', '0']);
   return { url: s.url, close: () => stop(s.proc) };
 }

@@ -1,6 +1,6 @@
 // A screenshot of the viewer at one time, for the docs' figures:
 //   node tests/browser/lib/shoot.mjs OUT.png T PRESET(xoz|3d) WIDTHxHEIGHT RUN_DIR...
-// (env as for the tests: TENTACLE_CLI, TENTACLE_WEB_DIR; TENTACLE_VIEW_DEVSERVER=1 without `tentacle view`)
+// (env as for the tests: TENTACLE_CLI, TENTACLE_WEB_DIR)
 import fs from 'node:fs';
 import { serve, launch, openViewer, afterFrame } from './harness.mjs';
 
