@@ -47,7 +47,7 @@ class App {
     window.addEventListener('resize', () => { this.dirty = true; if (this.plots) this.plots.resize(); });
     document.addEventListener('keydown', e => {
       if (e.target && e.target.tagName === 'SELECT') return;
-      if (e.key === ' ') { e.preventDefault(); this.playing ? this.pause() : this.play(); } else if (e.key === '.') this.step();
+      if (e.key === ' ') { e.preventDefault(); this.isPlaying() ? this.pause() : this.play(); } else if (e.key === '.') this.step();
     });
     this.setTime(0);
     requestAnimationFrame(w => this.frame(w));
@@ -127,7 +127,7 @@ class App {
   buildTimeline() {
     const slider = $('slider');
     slider.oninput = () => { this.pause(); this.setTime((slider.value / 1000) * this.tEnd); };
-    $('play').onclick = () => (this.playing ? this.pause() : this.play());
+    $('play').onclick = () => (this.isPlaying() ? this.pause() : this.play());
     $('step').onclick = () => this.step();
     $('speed').onchange = () => this.setSpeed(Number($('speed').value));
     $('preset-xoz').onclick = () => this.preset('xoz');
@@ -216,8 +216,9 @@ class App {
     this.speed = x;
     if (this.live) this.sendLive({ type: 'speed', value: x });
   }
+  isPlaying() { return this.live ? !this.livePaused && !this.liveEnded : this.playing; }
   updateButtons() {
-    const on = this.live ? !this.livePaused : this.playing;
+    const on = this.isPlaying();
     $('play').innerHTML = on ? '&#10074;&#10074;' : '&#9654;';
   }
 
