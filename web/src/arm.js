@@ -116,7 +116,7 @@ export class ArmView {
     for (const f of meta.films || []) this._addBand(f.s0, f.s1, this.radius * 1.35, filmMat);
     // the tip: a magenta sphere on top of everything for the first run (the tests find it), the run colour else
     const tipMat = new THREE.MeshBasicMaterial({ color: this.index === 0 ? 0xff00ff : this.colour, depthTest: false });
-    this.tip = new THREE.Mesh(new THREE.SphereGeometry(Math.min(this.radius * 1.6, this.length / 30), 16, 12), tipMat);
+    this.tip = new THREE.Mesh(new THREE.SphereGeometry(Math.min(this.radius * 1.3, this.length / 50), 16, 12), tipMat);
     this.tip.renderOrder = 10;
     this.group.add(this.tip);
     // the tip path: the whole run's (recorded), or what has come so far (live)

@@ -17,7 +17,7 @@ const hooks = {
   ready: false, frameCount: 0, time: 0, runs: [], liveFrames: 0, lastLiveFrame: null, messages: [], error: null,
   setTime: t => app && app.setTime(t), play: () => app && app.play(), pause: () => app && app.pause(),
   tipScreen: () => (app ? app.tipScreen() : null), camera: () => (app ? app.cameraInfo() : null),
-  preset: k => app && app.preset(k),
+  preset: (k, current) => app && app.preset(k, current),
 };
 window.tentacle = hooks;
 let app = null;
@@ -188,7 +188,18 @@ class App {
     if (dt > 0.05) $('hint').textContent = `sparse snapshots (every ${dt.toFixed(2)} s on average): playback interpolates; output.snapshot_every: 0.0166 for smooth motion`;
   }
 
-  preset(k) { this.scene.preset(k); this.dirty = true; }
+  // a camera preset ('xoz' or '3d') framing the whole run, or with current = true the shapes drawn now
+  preset(k, current) {
+    let box = null;
+    if (current) {
+      box = new THREE.Box3();
+      const p = new THREE.Vector3();
+      for (const v of this.views) for (let i = 0; i < v.P; ++i) box.expandByPoint(p.set(v.pos[3 * i], v.pos[3 * i + 1], v.pos[3 * i + 2]));
+      box.expandByScalar(this.views.length ? this.views[0].radius * 2 : 0.01);
+    }
+    this.scene.preset(k, box);
+    this.dirty = true;
+  }
 
   play() {
     if (this.live) { this.sendLive({ type: 'resume' }); this.livePaused = false; this.updateButtons(); return; }

@@ -51,13 +51,14 @@ export class Scene {
   }
 
   // 'xoz': looking along +Y (x right, z up); '3d': from the front-right, above
-  preset(kind) {
-    const c = this.box.getCenter(new THREE.Vector3());
-    const size = this.box.getSize(new THREE.Vector3());
+  preset(kind, box) {
+    const b = box || this.box;
+    const c = b.getCenter(new THREE.Vector3());
+    const size = b.getSize(new THREE.Vector3());
     const r = Math.max(size.x, size.y, size.z, 0.05) * 0.5;
     const fov = (this.camera.fov * Math.PI) / 180;
     const aspect = this.camera.aspect || 1;
-    const d = (r * 1.05) / Math.tan(fov / 2) / Math.min(1, aspect) + 0.5 * r;
+    const d = (r * (box ? 1.5 : 1.05)) / Math.tan(fov / 2) / Math.min(1, aspect) + 0.5 * r;
     const dir = kind === 'xoz' ? new THREE.Vector3(0, -1, 0) : new THREE.Vector3(0.9, -1.2, 0.7).normalize();
     this.camera.position.copy(c).addScaledVector(dir, d);
     this.camera.near = d / 100; this.camera.far = d * 10;

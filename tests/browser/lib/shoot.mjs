@@ -1,5 +1,5 @@
 // A screenshot of the viewer at one time, for the docs' figures:
-//   node tests/browser/lib/shoot.mjs OUT.png T PRESET(xoz|3d) WIDTHxHEIGHT RUN_DIR...
+//   node tests/browser/lib/shoot.mjs OUT.png T PRESET(xoz|3d, +fit: framing the shape at T) WIDTHxHEIGHT RUN_DIR...
 // (env as for the tests: TENTACLE_CLI, TENTACLE_WEB_DIR)
 import fs from 'node:fs';
 import { serve, launch, openViewer, afterFrame } from './harness.mjs';
@@ -10,8 +10,8 @@ const server = await serve(dirs);
 const { browser, page, errors } = await launch();
 await page.setViewportSize({ width: w, height: h });
 await openViewer(page, server.url);
-await afterFrame(page, p => { window.tentacle.preset(p); }, preset);
 await afterFrame(page, t => window.tentacle.setTime(t), Number(t));
+await afterFrame(page, p => { window.tentacle.preset(p.replace('+fit', ''), p.endsWith('+fit')); }, preset);
 await page.screenshot({ path: out });
 console.log(`wrote ${out} (${fs.statSync(out).size} bytes)${errors.length ? `; page errors: ${errors.join('; ')}` : ''}`);
 await browser.close();
