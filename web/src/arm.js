@@ -4,6 +4,7 @@
 // The frame of a point comes from its angles (include/tentacle/kinematics/backbone.hpp):
 //   t = (cos th sin q, cos q, sin th sin q), e_th = (-sin th, 0, cos th), e_q = (cos th cos q, -sin q, sin th cos q).
 import * as THREE from 'three';
+import { sampleShape as sampleAt } from './data.js';
 
 const RADIAL = 12;
 
@@ -163,25 +164,67 @@ export class ArmView {
     this.group.add(t.mesh);
   }
 
-  // the target as a ghost: meta.target.positions [[x,y,z],...] (or per phase: meta.target.phases[i].positions)
+  // The target shapes as ghosts, one per Theorem 1 phase (meta.phases[i].target, the scenario's
+  // TargetShapeSpec): the desired angles omega^lit(s) integrated from the base, t = (cos th sin q, cos q,
+  // sin th sin q). constant_curvature: omega_0 + kappa (s - s_a) above s_a (the end of the locked segments
+  // next to the base), omega_0 the base angles (relative: the shape's angles at s_a when the phase starts);
+  // vertebrae: theta_i at s_i = i l / n, linear, the base angles at s = 0; table: theta, q at s, linear.
+  // Below s_a the arm's shape at the phase start. Theorem 2 phases have no target shape (a tip curvature).
   _buildTarget(meta) {
-    const tg = meta.target;
-    if (!tg) return null;
-    const lists = [];
-    if (Array.isArray(tg.positions)) lists.push(tg.positions);
-    if (Array.isArray(tg.phases)) for (const p of tg.phases) if (p && Array.isArray(p.positions)) lists.push(p.positions);
-    if (!lists.length) return null;
+    const run = this.run, P = run.P;
+    if (run.live || run.F === 0 || P < 2) return null;
+    const phases = meta.phases || [];
     const g = new THREE.Group();
-    this.targetsByPhase = [];
-    for (const pts of lists) {
-      const v = pts.map(p => new THREE.Vector3(p[0], p[1], p[2]));
-      if (v.length < 2) { this.targetsByPhase.push(null); continue; }
-      const geo = new THREE.TubeGeometry(new THREE.CatmullRomCurve3(v), Math.max(8, v.length), this.radius * 0.8, 8, false);
-      const m = new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.18, depthWrite: false }));
+    this.targetsByPhase = phases.map(() => null);
+    const mat = new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.16, depthWrite: false });
+    const pos = new Float32Array(P * 3), ang = new Float32Array(P * 2);
+    phases.forEach((ph, k) => {
+      const tg = ph.target;
+      if (!tg || tg.controller !== 'theorem1' || !tg.kind) return;
+      sampleAt(run, ph.t_start, pos, ang);
+      const locked = new Set(ph.locked || []);
+      let sa = 0;
+      for (let j = 0; j < this.segments.length && locked.has(j + 1); ++j) sa = this.segments[j];
+      const ia = this.s.findIndex(x => x >= sa - 1e-9);
+      const base = [ang[0], ang[1]];
+      const lerp = (xs, ys, x, y0) => {
+        if (!ys || !ys.length) return y0;
+        if (x <= xs[0]) return ys[0];
+        for (let i = 1; i < xs.length; ++i) if (x <= xs[i]) return ys[i - 1] + ((x - xs[i - 1]) / (xs[i] - xs[i - 1])) * (ys[i] - ys[i - 1]);
+        return ys[ys.length - 1];
+      };
+      const desired = (x) => {
+        if (tg.kind === 'constant_curvature') {
+          const w0 = tg.relative ? [ang[2 * ia], ang[2 * ia + 1]] : base;
+          const kap = tg.kappa || [0, 0];
+          return [w0[0] + kap[0] * (x - sa), w0[1] + (kap[1] || 0) * (x - sa)];
+        }
+        if (tg.kind === 'vertebrae') {
+          const n = (tg.theta || []).length;
+          const xs = [0], th = [base[0]], q = [base[1]];
+          for (let i = 1; i <= n; ++i) { xs.push((i * this.length) / n); th.push(tg.theta[i - 1]); q.push(tg.q && tg.q.length ? tg.q[i - 1] : Math.PI / 2); }
+          return [lerp(xs, th, x, base[0]), lerp(xs, q, x, base[1])];
+        }
+        if (tg.kind === 'table') return [lerp(tg.s, tg.theta, x, base[0]), tg.q && tg.q.length ? lerp(tg.s, tg.q, x, base[1]) : Math.PI / 2];
+        return null;
+      };
+      if (!desired(0)) return;
+      const pts = [];
+      for (let i = 0; i <= ia; ++i) pts.push(new THREE.Vector3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]));
+      let r = pts[pts.length - 1].clone();
+      for (let i = ia + 1; i < P; ++i) { // midpoint rule on the desired angles
+        const ds = this.s[i] - this.s[i - 1];
+        const [th, q] = desired((this.s[i] + this.s[i - 1]) / 2);
+        r = r.clone().add(new THREE.Vector3(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q)).multiplyScalar(ds));
+        pts.push(r);
+      }
+      const geo = new THREE.TubeGeometry(new THREE.CatmullRomCurve3(pts), Math.max(16, P), this.radius * 1.8, 10, false);
+      const m = new THREE.Mesh(geo, mat);
+      m.visible = false;
       g.add(m);
-      this.targetsByPhase.push(m);
-    }
-    return g;
+      this.targetsByPhase[k] = m;
+    });
+    return g.children.length ? g : null;
   }
 
   setFlags(flags) {
@@ -210,8 +253,7 @@ export class ArmView {
       for (let j = 0; j < n - 1; ++j) { const k = this.segIndex[j]; this.vertebrae.setColorAt(j, this.segmentColour(k, locked.has(k + 1))); }
       this.vertebrae.instanceColor.needsUpdate = true;
     }
-    if (this.targetsByPhase && this.targetsByPhase.length > 1)
-      this.targetsByPhase.forEach((m, i) => { if (m) m.visible = i === ph; });
+    if (this.targetsByPhase) this.targetsByPhase.forEach((m, i) => { if (m) m.visible = i === ph; });
   }
 
   // draw the shape in pos/ang (filled by the caller)

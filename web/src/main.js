@@ -141,11 +141,16 @@ class App {
     box.innerHTML = '';
     const run = this.runs[0];
     if (!run || !(this.tEnd > 0)) return;
+    let last = -1, row = 0;
     for (const ph of run.meta.phases || []) {
       const d = document.createElement('div');
-      d.style.left = `${(100 * ph.t_start) / this.tEnd}%`;
+      const at = (100 * ph.t_start) / this.tEnd;
+      d.style.left = `${at}%`;
       d.title = `${ph.name} (t = ${ph.t_start} s)`;
       const s = document.createElement('span'); s.textContent = ph.name; d.appendChild(s);
+      row = last >= 0 && at - last < 8 ? 1 - row : 0; // close markers: labels above and below
+      if (row) s.style.top = '14px';
+      last = at;
       box.appendChild(d);
     }
   }
@@ -266,6 +271,8 @@ class App {
       `t      ${this.time.toFixed(3)} / ${this.tEnd.toFixed(3)} s`,
       `phase  ${ph ? ph.name : '-'}${ph && ph.locked && ph.locked.length ? `  locked [${ph.locked.join(', ')}]` : ''}`,
       `status ${status}`,
+      ...(ph && ph.target && ph.target.controller === 'theorem2' && ph.target.kappa_tip
+        ? [`target kappa_tip = [${ph.target.kappa_tip.map(v => v.toFixed(3)).join(', ')}] rad/m${ph.target.film_segment ? ` (film ${ph.target.film_segment})` : ''}`] : []),
       `rtf    ${rtf}`,
     ];
     $('hud').textContent = lines.join('\n');
