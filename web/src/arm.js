@@ -94,7 +94,7 @@ export class ArmView {
       const d = this.length / nv;
       const geo = new THREE.CylinderGeometry(this.radius, this.radius, d * 0.8, 16);
       geo.rotateX(Math.PI / 2); // along +Z, then oriented per vertebra
-      this.vertebrae = new THREE.InstancedMesh(geo, new THREE.MeshStandardMaterial({ roughness: 0.6, metalness: 0.1 }), nv);
+      this.vertebrae = new THREE.InstancedMesh(geo, new THREE.MeshLambertMaterial(), nv);
       this.vertebrae.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
       this.vertebrae.frustumCulled = false;
       for (let j = 0; j < nv; ++j) this.vertebrae.setColorAt(j, this.segmentColour(this.segIndex[j], false));
@@ -102,9 +102,9 @@ export class ArmView {
       this._m = new THREE.Matrix4(); this._q = new THREE.Quaternion(); this._v = new THREE.Vector3();
       this._sc = new THREE.Vector3(1, 1, 1); this._z = new THREE.Vector3(0, 0, 1); this._t = new THREE.Vector3();
       // a thin backbone inside
-      this.tube = new Tube(0, P - 1, this.radius * 0.25, new THREE.MeshStandardMaterial({ color: 0x888888 }), false);
+      this.tube = new Tube(0, P - 1, this.radius * 0.25, new THREE.MeshLambertMaterial({ color: 0x888888 }), false);
     } else if (P > 1) {
-      this.tube = new Tube(0, P - 1, this.radius, new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.55, metalness: 0.05 }), true);
+      this.tube = new Tube(0, P - 1, this.radius, new THREE.MeshLambertMaterial({ vertexColors: true }), true);
     }
     if (this.tube) this.group.add(this.tube.mesh);
     // angle sensors: weight spans [xi - w/2, xi + w/2] as translucent bands

@@ -36,11 +36,16 @@ class App {
     this.scene = new Scene($('scene'));
     this.scene.controls.addEventListener('change', () => { this.dirty = true; });
     this.tEnd = 0;
+    const mark = k => { if (hooks.timings) hooks.timings[k] = performance.now(); };
+    mark('scene');
     runs.forEach(r => this.addView(r));
+    mark('views');
     this.updateTEnd();
     this.fitScene();
+    mark('fit');
     this.buildTimeline();
     this.buildPanel();
+    mark('panel');
     this.plots = runs.length ? new Plots($('plot-area'), $('extra'), runs, runs.map((r, i) => RUN_COLOURS[i % RUN_COLOURS.length])) : null;
     this.legend();
     this.sparseHint();

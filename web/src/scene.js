@@ -41,7 +41,7 @@ export class Scene {
     if (this.cylinder) this.scene.remove(this.cylinder);
     const len = Math.max(a1 - a0, 2 * r);
     const geo = new THREE.CylinderGeometry(r, r, len, 48, 1, true);
-    const mat = new THREE.MeshStandardMaterial({ color: 0x7788aa, transparent: true, opacity: 0.22, side: THREE.DoubleSide, depthWrite: false });
+    const mat = new THREE.MeshLambertMaterial({ color: 0x7788aa, transparent: true, opacity: 0.22, side: THREE.DoubleSide, depthWrite: false });
     const m = new THREE.Mesh(geo, mat);
     m.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), axis.clone().normalize());
     m.position.copy(centre).addScaledVector(axis, (a0 + a1) / 2);
