@@ -4,7 +4,7 @@ import { afterFrame, canvasShot, project } from './harness.mjs';
 import { decodePng, magentaCentroid } from './png.mjs';
 import { tipAt } from './rundir.mjs';
 
-export const TIP_TOLERANCE_PX = 3;
+export const TIP_TOLERANCE_PX = 2; // measured: 0.1-0.6 px; 2 cm off at the tip is 3 px at 640x400
 
 // at time t: the magenta tip's centroid in a screenshot is within TIP_TOLERANCE_PX of the projection of the
 // run's tip_x/y/z (timeseries.csv) through the page's camera; returns the centroid
