@@ -148,6 +148,19 @@ export class ArmView {
       this.pathGeo.setDrawRange(0, this.pathCount);
     } else this.pathGeo.setDrawRange(0, 0);
     this.group.add(this.path);
+    // the antagonistic tendons (chain with a tendon actuator): two lines at +-1.15 radius along e_theta
+    this.tendons = [];
+    if (meta.tendons && P > 1) {
+      for (const side of [1, -1]) {
+        const buf = new Float32Array(P * 3);
+        const geo = new THREE.BufferGeometry();
+        geo.setAttribute('position', new THREE.BufferAttribute(buf, 3).setUsage(THREE.DynamicDrawUsage));
+        const line = new THREE.Line(geo, new THREE.LineBasicMaterial({ color: 0xd8d8a0 }));
+        line.frustumCulled = false;
+        this.tendons.push({ side, buf, geo, line });
+        this.group.add(line);
+      }
+    }
     this.target = this._buildTarget(meta);
     if (this.target) this.group.add(this.target);
   }
@@ -232,6 +245,7 @@ export class ArmView {
     this.path.visible = flags.tipPath;
     if (this.target) this.target.visible = flags.target;
     if (this.vertebrae) this.vertebrae.visible = flags.vertebrae;
+    for (const td of this.tendons) td.line.visible = flags.tendons;
   }
 
   setPhase(ph) {
@@ -272,6 +286,16 @@ export class ArmView {
         this.vertebrae.setMatrixAt(j, this._m);
       }
       this.vertebrae.instanceMatrix.needsUpdate = true;
+    }
+    for (const td of this.tendons) {
+      const off = td.side * this.radius * 1.15;
+      for (let i = 0; i < P; ++i) {
+        const th = ang[2 * i];
+        td.buf[3 * i] = pos[3 * i] - off * Math.sin(th);
+        td.buf[3 * i + 1] = pos[3 * i + 1];
+        td.buf[3 * i + 2] = pos[3 * i + 2] + off * Math.cos(th);
+      }
+      td.geo.attributes.position.needsUpdate = true;
     }
     this.tip.position.set(pos[3 * P - 3], pos[3 * P - 2], pos[3 * P - 1]);
   }

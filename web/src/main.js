@@ -8,7 +8,7 @@ import { Scene } from './scene.js';
 import { ArmView } from './arm.js';
 import { Plots } from './plots.js';
 import { decodeTVF1 } from './tvf1.js';
-import { embeddedRuns, fetchRuns, sampleShape, phaseAt, makeLiveRun, appendLiveFrame } from './data.js';
+import { embeddedRuns, fetchRuns, sampleShape, seriesValue, phaseAt, makeLiveRun, appendLiveFrame } from './data.js';
 
 const RUN_COLOURS = ['#3d9be9', '#f0883e', '#56c271', '#d05ce3', '#e8d44a', '#e05561'];
 const $ = id => document.getElementById(id);
@@ -32,7 +32,7 @@ class App {
     this.speed = 1;
     this.dirty = true;
     this.lastWall = null;
-    this.flags = { sensors: true, tipPath: true, target: true, cylinder: true, axes: true, grid: true, vertebrae: true, plots: true };
+    this.flags = { sensors: true, tipPath: true, target: true, cylinder: true, axes: true, grid: true, vertebrae: true, tendons: true, plots: true };
     this.scene = new Scene($('scene'));
     this.scene.controls.addEventListener('change', () => { this.dirty = true; });
     this.tEnd = 0;
@@ -174,7 +174,7 @@ class App {
       this.dirty = true;
     };
     for (const [k, label] of [['sensors', 'sensor spans, films'], ['tipPath', 'tip path'], ['target', 'target ghost'], ['cylinder', 'world cylinder'],
-      ['axes', 'base frame'], ['grid', 'grid'], ['vertebrae', 'vertebrae'], ['plots', 'plots']]) gui.add(f, k).name(label).onChange(apply);
+      ['axes', 'base frame'], ['grid', 'grid'], ['vertebrae', 'vertebrae'], ['tendons', 'tendons'], ['plots', 'plots']]) gui.add(f, k).name(label).onChange(apply);
     this.applyFlags = apply;
     apply();
   }
@@ -280,6 +280,11 @@ class App {
         ? [`target kappa_tip = [${ph.target.kappa_tip.map(v => v.toFixed(3)).join(', ')}] rad/m${ph.target.film_segment ? ` (film ${ph.target.film_segment})` : ''}`] : []),
       `rtf    ${rtf}`,
     ];
+    if (run.meta.pressures) { // the brakes' pressures (chain), from the series at this time
+      const p = [];
+      for (let k = 0; run.column.has(`pressure${k}`); ++k) p.push(seriesValue(run, `pressure${k}`, this.time));
+      if (p.length) lines.push(`p      [${p.map(v => (Number.isFinite(v) ? (v / 1000).toFixed(1) : '-')).join(', ')}] kPa`);
+    }
     $('hud').textContent = lines.join('\n');
     $('tlabel').textContent = `${this.time.toFixed(3)} s`;
     $('slider').value = this.tEnd > 0 ? Math.round((1000 * this.time) / this.tEnd) : 0;
