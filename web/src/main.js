@@ -33,7 +33,8 @@ class App {
     this.dirty = true;
     this.lastWall = null;
     this.flags = { sensors: true, tipPath: true, target: true, cylinder: true, axes: true, grid: true, vertebrae: true, tendons: true, plots: true };
-    this.scene = new Scene($('scene'));
+    // ?aa=0: no multisampling (faster on software WebGL)
+    this.scene = new Scene($('scene'), new URLSearchParams(location.search).get('aa') !== '0');
     this.scene.controls.addEventListener('change', () => { this.dirty = true; });
     this.tEnd = 0;
     const mark = k => { if (hooks.timings) hooks.timings[k] = performance.now(); };
