@@ -91,15 +91,20 @@ export function embeddedRuns() {
 export async function fetchRuns() {
   const q = tokenQuery();
   const list = await getJSON(`api/runs${q}`);
-  const runs = [];
   let liveMeta = null;
-  for (const entry of list) {
-    const meta = await getJSON(`api/runs/${entry.id}/meta${q}`);
-    if (entry.live) { liveMeta = meta; continue; }
-    const r = await fetch(`api/runs/${entry.id}/frames${q}`);
-    if (!r.ok) throw new Error(`GET frames of run ${entry.id}: HTTP ${r.status}`);
-    runs.push(makeRun(meta, decodeTVF1(await r.arrayBuffer())));
-  }
+  // every run's meta and frames at once (the server answers them in parallel)
+  const loaded = await Promise.all(list.map(async entry => {
+    if (entry.live) { liveMeta = await getJSON(`api/runs/${entry.id}/meta${q}`); return null; }
+    const [meta, buf] = await Promise.all([
+      getJSON(`api/runs/${entry.id}/meta${q}`),
+      fetch(`api/runs/${entry.id}/frames${q}`).then(r => {
+        if (!r.ok) throw new Error(`GET frames of run ${entry.id}: HTTP ${r.status}`);
+        return r.arrayBuffer();
+      }),
+    ]);
+    return makeRun(meta, decodeTVF1(buf));
+  }));
+  const runs = loaded.filter(r => r !== null);
   return { runs, liveMeta };
 }
 
