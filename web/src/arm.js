@@ -316,6 +316,7 @@ export class ArmView {
   bounds(box) {
     const run = this.run;
     const p = run.positions;
-    for (let k = 0; k + 2 < p.length; k += 3) box.expandByPoint(new THREE.Vector3(p[k], p[k + 1], p[k + 2]));
+    const v = new THREE.Vector3();
+    for (let k = 0; k + 2 < p.length; k += 3) box.expandByPoint(v.set(p[k], p[k + 1], p[k + 2]));
   }
 }
