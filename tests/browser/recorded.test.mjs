@@ -6,6 +6,8 @@ import assert from 'node:assert/strict';
 import { makeRun, PDE_SETS, serve, launch, openViewer, afterFrame } from './lib/harness.mjs';
 import { readRun } from './lib/rundir.mjs';
 import { checkTipAt } from './lib/checks.mjs';
+import { decodePng, magentaCentroid } from './lib/png.mjs';
+import fs from 'node:fs';
 
 let dir, run, server, browser, page, errors;
 
@@ -71,5 +73,19 @@ test('play advances the time, pause stops it, step goes to the next snapshot', a
   await afterFrame(page, () => document.getElementById('step').click());
   const t2 = await page.evaluate(() => window.tentacle.time);
   assert.ok(t2 > 0.5 && t2 <= 0.52 + 1e-9, `step from 0.5 went to ${t2}`);
+  assert.deepEqual(errors, []);
+});
+
+test('the screenshot button saves the 3-D view as a PNG', async () => {
+  await afterFrame(page, () => window.tentacle.setTime(0.5));
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: 60000 }), page.click('#shot')]);
+  assert.equal(download.suggestedFilename(), `${run.summary.scenario.name}-t0.500.png`);
+  const file = await download.path();
+  const img = decodePng(fs.readFileSync(file));
+  const cam = await page.evaluate(() => window.tentacle.camera());
+  assert.deepEqual([img.width, img.height], [cam.width, cam.height]);
+  const tip = magentaCentroid(img);
+  const hook = await page.evaluate(() => window.tentacle.tipScreen());
+  assert.ok(tip && Math.hypot(tip.x - hook.x, tip.y - hook.y) <= 2, 'the saved image shows the tip where it is drawn');
   assert.deepEqual(errors, []);
 });
