@@ -14,6 +14,9 @@ packages=(
 # the tests' own: Dask distributed (tentacle.sweep on a cluster) and Open MPI (mpirun driving sweep shards)
 # and Debian's Chromium for the viewer's browser tests (headless, software WebGL)
 if [ "${1:-}" = "--test" ]; then packages+=(python3-distributed openmpi-bin chromium); fi
+# Node.js and npm for the viewer's bundle (scripts/build-web.sh): the machine's own when present (some images ship
+# a Node.js whose npm conflicts with Debian's npm package), Debian's otherwise
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
 # optional: the MuJoCo comparison benchmark (bench/mujoco_chain_benchmark.cpp)
 if [ "${TENTACLE_WITH_MUJOCO:-0}" = "1" ]; then packages+=(libmujoco-dev); fi
 

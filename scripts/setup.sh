@@ -6,6 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+# the viewer's front end (npm ci of the pinned packages, then the bundle into build/web; docs/viewer.md)
+bash scripts/build-web.sh build/web
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 # the Python package tentacle into Debian's python3 (its platlib, /usr/local/lib/python3.11/dist-packages as root)

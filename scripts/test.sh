@@ -15,6 +15,8 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
+# the viewer's bundle, which the browser tests load (build/web; the sanitizer build runs no browser test)
+if [ "$dir" = build ]; then bash scripts/build-web.sh build/web; fi
 cmake -S . -B "$dir" "${flags[@]}"
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"

@@ -76,7 +76,10 @@ add_test(NAME conformance.harness COMMAND tentacle_conformance_suite --gtest_fil
 # (bash scripts/build-web.sh) and Chromium (a test dependency: a missing browser fails them with a message).
 # One at a time: software WebGL takes both cores. Not under the sanitizer build (the browser is not the code under test).
 find_program(NODE node)
-if(NODE AND NOT TENTACLE_SANITIZE)
+if(NOT NODE AND NOT TENTACLE_SANITIZE)
+  message(FATAL_ERROR "the browser tests need Node.js (node): bash scripts/install-deps.sh --test installs it")
+endif()
+if(NOT TENTACLE_SANITIZE)
   file(GLOB TENTACLE_BROWSER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.test.mjs)
   foreach(file ${TENTACLE_BROWSER_TESTS})
     get_filename_component(name ${file} NAME)
