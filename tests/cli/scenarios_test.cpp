@@ -14,7 +14,8 @@ using namespace test;
 std::vector<std::string> shipped_scenarios() {
   std::vector<std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(source_path("scenarios")))
-    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().string());
+    // scenarios/sweeps/ holds sweep files, not scenarios (tests/sweep/sweep_plan_test.cpp checks them)
+    if (e.path().parent_path().filename() != "sweeps" && e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
 }

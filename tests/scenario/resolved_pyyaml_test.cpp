@@ -74,7 +74,8 @@ class Expected {
 std::vector<std::string> scenario_files() {
   std::vector<std::string> out;
   for (const auto& e : std::filesystem::recursive_directory_iterator(test::source_path("scenarios")))
-    if (e.path().extension() == ".yaml") out.push_back(e.path().string());
+    // scenarios/sweeps/ holds sweep files, not scenarios (tests/sweep/sweep_plan_test.cpp checks them)
+    if (e.path().parent_path().filename() != "sweeps" && e.path().extension() == ".yaml") out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
 }
