@@ -59,10 +59,11 @@ inline std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-/// Runs `tentacle ARGS...` in the directory `cwd`; stdout and stderr go to files in `cwd`.
-inline CliResult run_cli(const fs::path& cwd, const std::vector<std::string>& args) {
+/// Runs `tentacle ARGS...` in the directory `cwd`; stdout and stderr go to files in `cwd`. `env`: "NAME=value ..."
+/// put before the command ("" none).
+inline CliResult run_cli(const fs::path& cwd, const std::vector<std::string>& args, const std::string& env = "") {
   const fs::path out = cwd / ".cli-stdout", err = cwd / ".cli-stderr";
-  std::string cmd = "cd " + shell_quote(cwd.string()) + " && " + shell_quote(TENTACLE_CLI);
+  std::string cmd = "cd " + shell_quote(cwd.string()) + " && " + env + (env.empty() ? "" : " ") + shell_quote(TENTACLE_CLI);
   for (const auto& a : args) cmd += " " + shell_quote(a);
   cmd += " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
   const int status = std::system(cmd.c_str());

@@ -34,18 +34,7 @@ void write(const fs::path& p, const std::string& text) { std::ofstream(p) << tex
 
 /// `ENV tentacle ARGS...` in `cwd` (env: "NAME=value ..." prefixed to the command, or "").
 CliResult sweep_cli(const fs::path& cwd, const std::vector<std::string>& args, const std::string& env = "") {
-  const fs::path out = cwd / ".cli-stdout", err = cwd / ".cli-stderr";
-  std::string cmd = "cd " + shell_quote(cwd.string()) + " && " + env + (env.empty() ? "" : " ") + shell_quote(TENTACLE_CLI);
-  for (const auto& a : args) cmd += " " + shell_quote(a);
-  cmd += " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.rc = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out.string());
-  r.err = read_text(err.string());
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return run_cli(cwd, args, env);
 }
 
 std::size_t count_lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
