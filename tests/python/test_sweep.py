@@ -175,7 +175,7 @@ def test_every_sweep_in_scenarios_loads(source_dir):
 # ---- Dask: one LocalCluster of two worker processes for the module (seconds of start-up) ----------------------
 @pytest.fixture(scope="module")
 def dask_client():
-    distributed = pytest.importorskip("distributed", reason="Debian's python3-distributed is not installed")
+    import distributed  # a test dependency (scripts/install-deps.sh --test): missing, the Dask tests fail
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     client = distributed.Client(cluster)
     yield client

@@ -81,7 +81,7 @@ std::vector<std::string> scenario_files() {
 }
 
 TEST(ResolvedYaml, EveryScenarioReadsBackTheSameInPyYAML) {
-  if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  ASSERT_TRUE(std::filesystem::exists("/usr/bin/python3")) << "no /usr/bin/python3: bash scripts/install-deps.sh installs it";
   const auto files = scenario_files();
   ASSERT_GE(files.size(), 8u);
   const auto dir = std::filesystem::temp_directory_path() / ("tentacle_pyyaml_" + std::to_string(::getpid()));

@@ -108,8 +108,9 @@ TEST(SweepCli, JobsAndShardsGiveTheSameResultsByteForByte) {
 }
 
 TEST(SweepCli, MpirunRanksAreShards) {
-  if (std::system("command -v mpirun >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "mpirun is not installed (Debian's openmpi-bin): the Open MPI path is not tested here";
+  // a test dependency (scripts/install-deps.sh --test): missing, the test fails rather than skip
+  ASSERT_EQ(std::system("command -v mpirun >/dev/null 2>&1"), 0)
+      << "mpirun is not installed: bash scripts/install-deps.sh --test installs Debian's openmpi-bin";
   TempDir tmp;
   write(tmp.path() / "map.yaml", kGainMap);
   ASSERT_EQ(sweep_cli(tmp.path(), {"sweep", "map.yaml", "--out", "j1", "--quiet"}).rc, 0);
