@@ -7,6 +7,7 @@ option(TENTACLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TENTACLE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TENTACLE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(TENTACLE_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+option(TENTACLE_PCH "Precompile the heavy external headers (Eigen, the standard library; GoogleTest in the tests)" ON)
 option(TENTACLE_BUILD_PYTHON "Build the Python package tentacle (python/: pybind11 extension + pure Python)" ON)
 # Debian's interpreter carries python3-numpy and python3-matplotlib (scripts/install-deps.sh); another python3
 # earlier on PATH (pyenv) may not, and FindPython3 would pick it. -DPython3_EXECUTABLE=... overrides.
@@ -36,6 +37,17 @@ if(TENTACLE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Precompiled headers: Eigen and the standard library are most of every translation unit's parse (a test file
+# preprocesses to about 190k lines); one PCH per library target cuts the build on CI's two cores. Only external
+# headers go in, so a project header that forgets an include still fails to compile in the library's own files.
+set(TENTACLE_PCH_HEADERS <Eigen/Dense> <Eigen/Geometry> <algorithm> <array> <cmath> <cstdint> <memory> <span>
+    <string> <string_view> <vector>)
+function(tentacle_pch target)
+  if(TENTACLE_PCH)
+    target_precompile_headers(${target} PRIVATE ${TENTACLE_PCH_HEADERS} ${ARGN})
+  endif()
+endfunction()
+
 # ---- tentacle::core: kinematics, plants, sensing, control, scenario rules, simulation (Eigen only)
 file(GLOB TENTACLE_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/kinematics/*.cpp src/plant/*.cpp src/plant/*/*.cpp src/sensing/*.cpp
@@ -49,6 +61,7 @@ target_include_directories(tentacle_core PUBLIC
 target_link_libraries(tentacle_core PUBLIC Eigen3::Eigen)
 target_compile_features(tentacle_core PUBLIC cxx_std_20)
 tentacle_set_warnings(tentacle_core)
+tentacle_pch(tentacle_core)
 
 # ---- tentacle::io: scenario files, outputs (yaml-cpp, fmt, nlohmann-json) --------------------
 file(GLOB TENTACLE_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
@@ -58,6 +71,7 @@ set_target_properties(tentacle_io PROPERTIES EXPORT_NAME io OUTPUT_NAME tentacle
 target_link_libraries(tentacle_io PUBLIC tentacle_core PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(tentacle_io PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}")
 tentacle_set_warnings(tentacle_io)
+tentacle_pch(tentacle_io)
 
 # ---- tentacle::rig: the control runtime, the rig link (UDP), faults, the simulated rig (POSIX) -----------
 file(GLOB TENTACLE_RIG_SOURCES CONFIGURE_DEPENDS src/rig/*.cpp)
@@ -67,6 +81,7 @@ add_library(tentacle::rig ALIAS tentacle_rig)
 set_target_properties(tentacle_rig PROPERTIES EXPORT_NAME rig OUTPUT_NAME tentacle_rig)
 target_link_libraries(tentacle_rig PUBLIC tentacle_io Threads::Threads PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 tentacle_set_warnings(tentacle_rig)
+tentacle_pch(tentacle_rig)
 
 # ---- tentacle::sweep: sweeps and Monte Carlo over scenarios (plans, tasks, the process pool, results) -------
 # Boost (header-only, Debian's default libboost-dev): the Sobol sequence's direction numbers (boost/random/sobol.hpp)
@@ -77,6 +92,7 @@ add_library(tentacle::sweep ALIAS tentacle_sweep)
 set_target_properties(tentacle_sweep PROPERTIES EXPORT_NAME sweep OUTPUT_NAME tentacle_sweep)
 target_link_libraries(tentacle_sweep PUBLIC tentacle_io PRIVATE Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 tentacle_set_warnings(tentacle_sweep)
+tentacle_pch(tentacle_sweep)
 
 # ---- tentacle::view: the browser viewer's server (recorded runs, live streaming, export; civetweb) ---------
 # civetweb: Debian's libcivetweb-dev (its CMake config needs the civetweb package too); else pkg-config
@@ -102,6 +118,7 @@ endif()
 target_link_libraries(tentacle_view PUBLIC tentacle_io tentacle_rig Threads::Threads
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 tentacle_set_warnings(tentacle_view)
+tentacle_pch(tentacle_view)
 
 # ---- the CLI ---------------------------------------------------------------------------------
 file(GLOB TENTACLE_CLI_SOURCES CONFIGURE_DEPENDS apps/tentacle/*.cpp)
@@ -120,6 +137,7 @@ target_compile_definitions(tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}
   TENTACLE_WEB_DIR_BUILD="${PROJECT_BINARY_DIR}/web"
   TENTACLE_WEB_DIR_RELATIVE="${CMAKE_INSTALL_DATADIR}/tentacle/web")
 tentacle_set_warnings(tentacle)
+tentacle_pch(tentacle)
 
 # ---- the Python package: build/python/tentacle/ (importable with PYTHONPATH=build/python) -----------
 if(TENTACLE_BUILD_PYTHON)

@@ -28,6 +28,7 @@ file(GLOB TENTACLE_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 pybind11_add_module(_tentacle ${TENTACLE_PYTHON_SOURCES})
 target_link_libraries(_tentacle PRIVATE tentacle_sweep tentacle_io Python3::NumPy)
 target_compile_definitions(_tentacle PRIVATE TENTACLE_VERSION="${PROJECT_VERSION}")
+tentacle_pch(_tentacle <pybind11/pybind11.h> <pybind11/stl.h> <pybind11/numpy.h>)
 set_target_properties(_tentacle PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TENTACLE_PYTHON_BUILD_DIR}/tentacle)
 tentacle_set_warnings(_tentacle)  # pybind11's and Python's headers come in as system headers: no noise
 

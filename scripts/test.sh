@@ -10,8 +10,9 @@ flags=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
   # Debug keeps every assertion (Eigen's size checks too); -O1 keeps ASan's usual speed (at -O0 the Eigen-heavy
-  # chain tests run 20x slower)
-  flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DTENTACLE_SANITIZE=ON -DTENTACLE_BUILD_BENCHMARKS=OFF)
+  # chain tests run 20x slower); -g1 (line tables: the sanitizers' stack traces name functions, files and lines)
+  # compiles in half the time of -g, whose debug information for Eigen's templates dominates the build
+  flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1" -DTENTACLE_SANITIZE=ON -DTENTACLE_BUILD_BENCHMARKS=OFF)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi

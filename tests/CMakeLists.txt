@@ -17,6 +17,16 @@ foreach(dir ${TENTACLE_TEST_DIRS})
         TENTACLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         TENTACLE_CLI="$<TARGET_FILE:tentacle>")
       add_dependencies(${exe} tentacle)
+      # one precompiled header (GoogleTest, Eigen, the standard library) for every test executable: built with
+      # the first, reused by the others (they share flags and definitions)
+      if(TENTACLE_PCH)
+        if(NOT TENTACLE_TEST_PCH_TARGET)
+          set(TENTACLE_TEST_PCH_TARGET ${exe})
+          target_precompile_headers(${exe} PRIVATE ${TENTACLE_PCH_HEADERS} <gtest/gtest.h>)
+        else()
+          target_precompile_headers(${exe} REUSE_FROM ${TENTACLE_TEST_PCH_TARGET})
+        endif()
+      endif()
       if(layer STREQUAL "rig_realtime")
         # on the wall clock: alone, so that the other tests' load does not miss its deadlines
         gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -63,9 +63,16 @@ inline std::string shell_quote(const std::string& s) {
 /// put before the command ("" none).
 inline CliResult run_cli(const fs::path& cwd, const std::vector<std::string>& args, const std::string& env = "") {
   const fs::path out = cwd / ".cli-stdout", err = cwd / ".cli-stderr";
-  std::string cmd = "cd " + shell_quote(cwd.string()) + " && " + env + (env.empty() ? "" : " ") + shell_quote(TENTACLE_CLI);
-  for (const auto& a : args) cmd += " " + shell_quote(a);
-  cmd += " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
+  // appended piece by piece (GCC 12's -Wstringop-overflow misfires on `"literal" + std::string&&` chains here)
+  std::string cmd = "cd ";
+  cmd += shell_quote(cwd.string());
+  cmd += " && ";
+  if (!env.empty()) cmd += env, cmd += ' ';
+  cmd += shell_quote(TENTACLE_CLI);
+  for (const auto& a : args) cmd += ' ', cmd += shell_quote(a);
+  cmd += " >", cmd += shell_quote(out.string());
+  cmd += " 2>", cmd += shell_quote(err.string());
+  cmd += " </dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.rc = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
