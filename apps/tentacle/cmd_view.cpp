@@ -10,6 +10,7 @@
 #include "cli_common.hpp"
 #include "signals.hpp"
 #include "tentacle/core/diagnostics.hpp"
+#include "tentacle/view/command_log.hpp"
 #include "tentacle/view/export_html.hpp"
 #include "tentacle/view/live_stream.hpp"
 #include "tentacle/view/run_reader.hpp"
@@ -105,6 +106,22 @@ int view_command(const ViewArgs& a) {
   return kExitOk;
 }
 
+std::unique_ptr<PerturbationSource> load_command_replay(const ScenarioSpec& spec, const std::string& file,
+                                                        RunOptions& opts) {
+  auto model = std::make_shared<const Model>(compile(spec));
+  Diagnostics d;
+  auto commands = view::read_command_log(file, *model, d);
+  if (!commands) {
+    std::cerr << "tentacle run --commands: " << d.items().size() << " problem" << (d.items().size() == 1 ? "" : "s")
+              << ":\n" << d.to_string();
+    return nullptr;
+  }
+  auto replay = std::make_unique<view::CommandReplay>(std::move(*commands), file);
+  opts.model = std::move(model);
+  opts.perturbation = replay.get();
+  return replay;
+}
+
 int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs& a, bool quiet, bool plot) {
   Diagnostics d;
   check_endpoint("--view-port", a.port, a.host, d);
@@ -124,6 +141,7 @@ int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs&
   lo.start_paused = a.paused;
   lo.stop = opts.stop;
   lo.end_on_finish = false;  // "end" once the directory is published and commands.csv written (below)
+  lo.physics = true;         // target, push, lock, unlock: applied between steps (opts.perturbation)
   view::LiveStream live(spec, *model, lo);
   view::ServerOptions so;
   so.host = a.host;
@@ -137,6 +155,7 @@ int run_with_view(const ScenarioSpec& spec, RunOptions opts, const LiveViewArgs&
   std::cout << "tentacle view: " << server.url() << std::endl;
   opts.model = model;
   opts.observers.push_back(&live);
+  opts.perturbation = &live;
   const RunOutcome r = run_to_directory(spec, opts, std::cerr);
   // the commands, with the step each took effect at (the run directory is published by now)
   {

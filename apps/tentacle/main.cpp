@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
                         ->needs(view_flag);
   run->add_flag("--as-fast", lva.as_fast, "Live: as fast as it goes (no pacing)")->needs(view_flag)->excludes(speed_opt);
   run->add_flag("--paused", lva.paused, "Live: start paused at t = 0 (the page resumes or steps)")->needs(view_flag);
+  std::string commands_file;
+  run->add_option("--commands", commands_file,
+                  "Replay a live session's physics commands (its commands.csv) at their steps")
+      ->excludes(view_flag);
 
   // validate
   std::string vscenario;
@@ -183,6 +187,11 @@ int main(int argc, char** argv) {
       // SIGINT/SIGTERM end the run at a step boundary, published with status "interrupted" (docs/outputs_safety.md)
       opts.stop = &cli::install_stop_handlers();
       if (live_view) return cli::run_with_view(*spec, opts, lva, quiet, plot);
+      std::unique_ptr<PerturbationSource> replay;
+      if (!commands_file.empty()) {  // docs/cli.md: --commands
+        replay = cli::load_command_replay(*spec, commands_file, opts);
+        if (!replay) return cli::kExitInvalid;
+      }
       const RunOutcome r = run_to_directory(*spec, opts, std::cerr);
       if (r.status == RunStatus::kInterrupted) {
         const int sig = cli::stop_signal();

@@ -161,6 +161,7 @@ RunOutcome run_to_directory(const ScenarioSpec& spec, const RunOptions& opts, st
   observers.insert(observers.end(), opts.observers.begin(), opts.observers.end());
   RunControl control;
   control.stop = opts.stop;
+  control.perturbation = opts.perturbation;
   bool printed = false;
   if (opts.progress)
     control.progress = [&](double t, double t_end) {

@@ -165,18 +165,22 @@ void add_suffix_weight(const DistributedModel& m, const PlantLayout& lay, const 
 
 namespace {
 
-// h_ch(s_i) += R_i . dt/d omega_ch(s_i) (t of (2.2), R_i the resultant of the loads beyond node i);
-// a locked distal suffix passes its loads to the last free node like add_suffix_weight.
-void add_loads(const DistributedModel& m, const PlantLayout& lay, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
-               Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
+// h_ch(s_i) += R_i . dt/d omega_ch(s_i) (t of (2.2), R_i the resultant of the loads beyond node i, plus the live
+// tip force `tip`, which lies beyond every node); a locked distal suffix passes its loads to the last free node like
+// add_suffix_weight.
+void add_loads(const DistributedModel& m, const PlantLayout& lay, const Eigen::Vector3d& tip, const Eigen::VectorXd& wt,
+               const Eigen::VectorXd& wq, Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
   const bool planar = m.n_channels == 1;
   const int n = m.n_nodes;
   const auto& R = m.load_resultant;
+  const bool has_R = R.cols() > 0;
   auto at = [&](int i, double& ft, double& fq) {
     const double ct = std::cos(wt(i)), st = std::sin(wt(i));
     const double sq = planar ? 1.0 : std::sin(wq(i)), cq = planar ? 0.0 : std::cos(wq(i));
-    ft = sq * (R(2, i) * ct - R(0, i) * st);                          // R . (-sin th sin q, 0, cos th sin q)
-    fq = planar ? 0.0 : cq * (R(0, i) * ct + R(2, i) * st) - R(1, i) * sq;  // R . (cos th cos q, -sin q, sin th cos q)
+    const double r0 = has_R ? R(0, i) + tip(0) : tip(0), r1 = has_R ? R(1, i) + tip(1) : tip(1),
+                 r2 = has_R ? R(2, i) + tip(2) : tip(2);
+    ft = sq * (r2 * ct - r0 * st);                          // R . (-sin th sin q, 0, cos th sin q)
+    fq = planar ? 0.0 : cq * (r0 * ct + r2 * st) - r1 * sq;  // R . (cos th cos q, -sin q, sin th cos q)
   };
   for (int i = 0; i < n; ++i) {
     double ft, fq;
@@ -201,14 +205,15 @@ void add_loads(const DistributedModel& m, const PlantLayout& lay, const Eigen::V
 
 }  // namespace
 
-void gravity_into(const DistributedModel& m, int layout, const Eigen::VectorXd& wt, const Eigen::VectorXd& wq,
-                  Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
+void gravity_into(const DistributedModel& m, int layout, const Eigen::Vector3d& tip_force, const Eigen::VectorXd& wt,
+                  const Eigen::VectorXd& wq, Eigen::VectorXd& ht, Eigen::VectorXd& hq) {
   const auto& p = m.spec;
   const PlantLayout& layout_ref = m.layouts[static_cast<std::size_t>(layout)];
+  const bool loaded = m.load_resultant.cols() > 0 || tip_force.squaredNorm() > 0.0;
   if (p.gravity == GravityModel::kOff || m.gravity_in_loads) {
     ht.setZero();
     hq.setZero();
-    if (m.load_resultant.cols() > 0) add_loads(m, layout_ref, wt, wq, ht, hq);
+    if (loaded) add_loads(m, layout_ref, tip_force, wt, wq, ht, hq);
     return;
   }
   const bool planar = m.n_channels == 1;
@@ -223,7 +228,7 @@ void gravity_into(const DistributedModel& m, int layout, const Eigen::VectorXd& 
   const PlantLayout& lay = m.layouts[static_cast<std::size_t>(layout)];
   if (p.gravity == GravityModel::kPhysical && !lay.all_locked && lay.last_free < m.n_nodes - 1)
     add_suffix_weight(m, lay, wt, wq, ht, hq);
-  if (m.load_resultant.cols() > 0) add_loads(m, lay, wt, wq, ht, hq);
+  if (loaded) add_loads(m, lay, tip_force, wt, wq, ht, hq);
 }
 
 void set_distributed_loads(DistributedModel& m, const std::vector<ArmLoad>& loads) {
@@ -261,7 +266,7 @@ void set_distributed_loads(DistributedModel& m, const std::vector<ArmLoad>& load
 }
 
 void compute_gravity(const DistributedModel& m, DistributedData& d) {
-  gravity_into(m, d.layout, d.w[0], d.w[1], d.h[0], d.h[1]);
+  gravity_into(m, d.layout, d.tip_force, d.w[0], d.w[1], d.h[0], d.h[1]);
   if (m.n_channels == 1) d.h[1].setZero();
 }
 

@@ -128,7 +128,7 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
   const double dt = m.dt, gd = kGamma * dt;
   Channels tau{0.0, 0.0};
   // stage 1: explicit gravity at the start state y_n = (w, v)
-  gravity_into(m, d.layout, d.w[0], d.w[1], d.g1[0], d.g1[1]);
+  gravity_into(m, d.layout, d.tip_force, d.w[0], d.w[1], d.g1[0], d.g1[1]);
   // stage 2: Y2 = y_n + dt g f_I(Y2) + dt g f_E(Y1); Y2 into (wk, vk)
   for (int ch = 0; ch < nc; ++ch) {
     const double inv = 1.0 / m.params[ch].I_rho;
@@ -141,7 +141,7 @@ PlantStatus step_ars222(const DistributedModel& m, DistributedData& d, const Bou
     // I2 = f_I(Y2) on v, from the stage equation V2 = Rv + gd I2
     d.i2[ch].segment(f, n) = (V2 - d.rv[ch].segment(f, n)) * (1.0 / gd);
   }
-  gravity_into(m, d.layout, d.wk[0], d.wk[1], d.g2[0], d.g2[1]);
+  gravity_into(m, d.layout, d.tip_force, d.wk[0], d.wk[1], d.g2[0], d.g2[1]);
   // stage 3: Y3 = y_n + dt((1-g) f_I(Y2) + g f_I(Y3) + delta f_E(Y1) + (1-delta) f_E(Y2)); y_{n+1} = Y3
   for (int ch = 0; ch < nc; ++ch) {
     const double inv = 1.0 / m.params[ch].I_rho;
@@ -194,7 +194,7 @@ PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const Boun
     d.history = true;
     return st;
   }
-  gravity_into(m, d.layout, d.w[0], d.w[1], d.g1[0], d.g1[1]);
+  gravity_into(m, d.layout, d.tip_force, d.w[0], d.w[1], d.g1[0], d.g1[1]);
   Channels tau{0.0, 0.0};
   for (int ch = 0; ch < nc; ++ch) {
     const ImplicitStage& st = m.ops[d.layout][ch].bdf;
@@ -211,7 +211,7 @@ PlantStatus step_sbdf2(const DistributedModel& m, DistributedData& d, const Boun
 void rk4_rhs(const DistributedModel& m, DistributedData& d, int k, double t, const BoundaryTorque& u) {
   const PlantLayout& lay = m.layouts[d.layout];
   const int n = lay.n_free(), f = lay.first_free;
-  gravity_into(m, d.layout, d.wk[0], d.wk[1], d.h[0], d.h[1]);
+  gravity_into(m, d.layout, d.tip_force, d.wk[0], d.wk[1], d.h[0], d.h[1]);
   for (int ch = 0; ch < m.n_channels; ++ch) {
     const ChannelOperator& op = m.ops[d.layout][ch];
     double tau = offset_at(u, ch, t);

@@ -82,6 +82,7 @@ RunSummary run(const Model& m, Data& d, std::span<RunObserver* const> observers,
   check_warnings(m, d);
   tracker.add(m, d);
   for (RunObserver* o : observers) o->on_start(m, d);
+  if (control.perturbation != nullptr && d.status == RunStatus::kRunning) control.perturbation->apply(m, d);
 
   const auto after = std::chrono::duration<double>(control.progress_after_seconds);
   const auto every = std::chrono::duration<double>(control.progress_every_seconds);
@@ -98,6 +99,7 @@ RunSummary run(const Model& m, Data& d, std::span<RunObserver* const> observers,
       check_warnings(m, d);
       tracker.add(m, d);
       for (RunObserver* o : observers) o->on_step(m, d);
+      if (control.perturbation != nullptr && d.status == RunStatus::kRunning) control.perturbation->apply(m, d);
     }
     if (control.progress && (d.step & 1023) == 0) {
       const auto now = clock::now();

@@ -420,6 +420,34 @@ void begin_phase(const Model& m, Data& d, int p) {
   }
 }
 
+}  // namespace
+
+bool internal::redesign_phase(const Model& m, Data& d, const ControllerSpec& c, std::string& why) {
+  const PhaseModel& ph = m.phases[static_cast<std::size_t>(d.phase)];
+  const std::array<Eigen::VectorXd, 2> samples{sample_angles(m, d, 0), sample_angles(m, d, 1)};
+  const std::array<Eigen::VectorXd, 2> w_now = design_state(m, samples);
+  Eigen::VectorXd reading;
+  if (c.kind == ControllerKind::kTheorem2) reading = design_reading(m, c);
+  PhaseController pc = d.control;  // limits and last command kept
+  if (!pc.design(c, m.plant, ph.layout, ph.design_network, w_now,
+                 c.kind == ControllerKind::kTheorem2 ? &reading : nullptr,
+                 ph.control_period_steps * m.spec.integrator.dt)) {
+    why = pc.message();
+    return false;
+  }
+  d.control = std::move(pc);
+  PhaseDesign& design = d.designs.back();
+  if (c.kind == ControllerKind::kTheorem1) design.t1 = d.control.theorem1();
+  if (c.kind == ControllerKind::kTheorem2) design.t2 = d.control.theorem2();
+  if (d.continuous) {
+    d.control.law()->linear_law(d.law);
+    compose_feedback(m, d, ph);
+  }
+  return true;
+}
+
+namespace {
+
 // a sampled command failed (sim/simulation.hpp): the run stops at the command's time, nothing applied
 [[gnu::cold]] void controller_failed(Data& d, const Channels& tau, std::string_view why) {
   std::string msg = "controller '" + std::string(d.control.law()->name()) + "' failed at t = " + format_number(d.t) +

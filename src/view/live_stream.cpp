@@ -1,6 +1,7 @@
 #include "tentacle/view/live_stream.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <thread>
@@ -19,8 +20,27 @@ const char* command_name(CommandKind k) {
     case CommandKind::kResume: return "resume";
     case CommandKind::kStep: return "step";
     case CommandKind::kSpeed: return "speed";
+    case CommandKind::kTarget: return "target";
+    case CommandKind::kPush: return "push";
+    case CommandKind::kLock: return "lock";
+    case CommandKind::kUnlock: return "unlock";
   }
   return "pause";
+}
+
+PerturbResult apply_physics(const Model& m, Data& d, const Command& c) {
+  switch (c.kind) {
+    case CommandKind::kTarget: return set_target(m, d, Channels{c.vec[0], c.vec[1]});
+    case CommandKind::kPush: return set_tip_force(m, d, Eigen::Vector3d(c.vec[0], c.vec[1], c.vec[2]));
+    case CommandKind::kLock:
+    case CommandKind::kUnlock: {
+      const double k = c.value;
+      if (!(k >= 1.0 && k <= 1e6) || k != std::floor(k))
+        return {false, std::string(command_name(c.kind)) + ": segment must be an integer >= 1, got " + format_number(k)};
+      return set_segment_lock(m, d, static_cast<int>(k), c.kind == CommandKind::kLock);
+    }
+    default: return {};
+  }
 }
 
 /// One frame slot of the seqlock: `seq` odd while the run writes it.
@@ -52,6 +72,7 @@ LiveStream::LiveStream(const ScenarioSpec& spec, const Model& model, LiveOptions
   const std::size_t n = static_cast<std::size_t>(5 * points_ + columns_);
   for (int i = 0; i < 2; ++i) slots_[i].data = std::make_unique<float[]>(n);
   log_.reserve(opts_.max_commands);
+  pending_.reserve(256);
   speed_ = opts_.speed;
   paused_ = opts_.start_paused;
   RunFacts facts;
@@ -144,6 +165,12 @@ void LiveStream::rebase(const Data& d) {
 void LiveStream::drain(const Data& d) {
   Command c;
   while (commands_.pop(c)) {
+    if (is_physics(c.kind)) {
+      if (!opts_.physics) refuse(d, c, std::string(command_name(c.kind)) + ": this run takes no physics commands");
+      else if (pending_.size() < pending_.capacity()) pending_.push_back(c);
+      else refuse(d, c, "the command queue is full: try again");
+      continue;
+    }
     switch (c.kind) {
       case CommandKind::kPause: paused_ = true; step_budget_ = 0; break;
       case CommandKind::kResume:
@@ -159,22 +186,56 @@ void LiveStream::drain(const Data& d) {
         speed_ = c.value;
         rebase(d);
         break;
+      default: break;
     }
-    if (log_.size() < log_.capacity()) log_.push_back({static_cast<long long>(d.step), d.t, c.kind, c.value});
-    else ++dropped_log_;
-    LiveEvent e;
-    e.kind = LiveEvent::Kind::kAck;
-    e.command = c.kind;
-    e.value = c.value;
-    e.step = static_cast<long long>(d.step);
-    e.t = d.t;
-    events_.push(e);
+    log_and_ack(d, c);
+  }
+}
+
+void LiveStream::log_and_ack(const Data& d, const Command& c) {
+  if (log_.size() < log_.capacity()) log_.push_back({static_cast<long long>(d.step), d.t, c.kind, c.value, c.vec});
+  else ++dropped_log_;
+  LiveEvent e;
+  e.kind = LiveEvent::Kind::kAck;
+  e.command = c.kind;
+  e.value = c.value;
+  e.vec = c.vec;
+  e.step = static_cast<long long>(d.step);
+  e.t = d.t;
+  events_.push(e);
+}
+
+void LiveStream::refuse(const Data& d, const Command& c, const std::string& why) {
+  LiveEvent e;
+  e.kind = LiveEvent::Kind::kRefused;
+  e.command = c.kind;
+  e.value = c.value;
+  e.vec = c.vec;
+  e.step = static_cast<long long>(d.step);
+  e.t = d.t;
+  const std::size_t n = std::min(why.size(), e.message.size() - 1);
+  std::memcpy(e.message.data(), why.data(), n);
+  e.message[n] = '\0';
+  events_.push(e);
+}
+
+void LiveStream::apply(const Model& m, Data& d) {
+  for (;;) {
+    if (pending_.empty()) return;
+    for (const Command& c : pending_) {
+      const PerturbResult r = apply_physics(m, d, c);
+      if (r.ok) log_and_ack(d, c);
+      else refuse(d, c, r.message);
+    }
+    pending_.clear();
+    if (!(paused_ && step_budget_ == 0)) return;
+    wait_while_paused(m, d);  // paused: show the changed state and wait on (returns at once for a new physics command)
   }
 }
 
 void LiveStream::wait_while_paused(const Model& m, const Data& d) {
   publish(m, d, RunStatus::kRunning);
-  while (paused_ && step_budget_ == 0) {
+  while (paused_ && step_budget_ == 0 && pending_.empty()) {
     if (opts_.stop != nullptr && opts_.stop->load(std::memory_order_relaxed)) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const bool was_paused = paused_;
@@ -213,6 +274,8 @@ void LiveStream::on_step(const Model& m, const Data& d) {
 
 void LiveStream::on_finish(const Model& m, const Data& d, const RunSummary& summary) {
   drain(d);
+  for (const Command& c : pending_) refuse(d, c, std::string(command_name(c.kind)) + ": the run has ended");
+  pending_.clear();
   paused_ = false;
   publish(m, d, summary.status);
   end_.kind = LiveEvent::Kind::kEnd;
@@ -231,10 +294,21 @@ void LiveStream::announce_end() {
 
 std::string LiveStream::commands_csv() const {
   std::string out = "step,t,command,value\n";
-  for (const Logged& l : log_)
-    out += std::to_string(l.step) + "," + format_number(l.t) + "," + command_name(l.kind) + "," +
-           (l.kind == CommandKind::kStep || l.kind == CommandKind::kSpeed ? format_number(l.value) : std::string()) +
-           "\n";
+  for (const Logged& l : log_) {
+    std::string value;
+    switch (l.kind) {
+      case CommandKind::kStep:
+      case CommandKind::kSpeed:
+      case CommandKind::kLock:
+      case CommandKind::kUnlock: value = format_number(l.value); break;
+      case CommandKind::kTarget: value = format_number(l.vec[0]) + " " + format_number(l.vec[1]); break;
+      case CommandKind::kPush:
+        value = format_number(l.vec[0]) + " " + format_number(l.vec[1]) + " " + format_number(l.vec[2]);
+        break;
+      default: break;
+    }
+    out += std::to_string(l.step) + "," + format_number(l.t) + "," + command_name(l.kind) + "," + value + "\n";
+  }
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <civetweb.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -68,9 +69,14 @@ int send_error(mg_connection* c, int status, const std::string& message) {
 
 std::string event_text(const LiveEvent& e) {
   nlohmann::json j;
-  if (e.kind == LiveEvent::Kind::kAck) {
-    j = {{"type", "ack"}, {"command", command_name(e.command)}, {"step", e.step}, {"t", e.t}};
+  if (e.kind == LiveEvent::Kind::kAck || e.kind == LiveEvent::Kind::kRefused) {
+    j = {{"type", e.kind == LiveEvent::Kind::kAck ? "ack" : "error"}, {"command", command_name(e.command)},
+         {"step", e.step}, {"t", e.t}};
     if (e.command == CommandKind::kStep || e.command == CommandKind::kSpeed) j["value"] = e.value;
+    if (e.command == CommandKind::kLock || e.command == CommandKind::kUnlock) j["segment"] = e.value;
+    if (e.command == CommandKind::kTarget) j["value"] = {e.vec[0], e.vec[1]};
+    if (e.command == CommandKind::kPush) j["value"] = {e.vec[0], e.vec[1], e.vec[2]};
+    if (e.kind == LiveEvent::Kind::kRefused) j["message"] = std::string(e.message.data());
   } else {
     j = {{"type", "end"}, {"status", to_string(e.status)}, {"t_end", e.t}, {"steps", e.step}};
   }
@@ -226,7 +232,8 @@ struct ViewServer::Impl {
     }
     const auto j = nlohmann::json::parse(std::string_view(data, len), nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("type") || !j["type"].is_string()) {
-      reply_error(c, "a command is a JSON object with a \"type\" (pause, resume, step, speed)");
+      reply_error(c, "a command is a JSON object with a \"type\" (pause, resume, step, speed, target, push, lock, "
+                     "unlock)");
       return 1;
     }
     const std::string type = j["type"].get<std::string>();
@@ -254,8 +261,40 @@ struct ViewServer::Impl {
         return 1;
       }
       cmd.value = j["value"].get<double>();
+    } else if (type == "target" || type == "push") {
+      // target: value = kappa_theta or [kappa_theta, kappa_q] (rad/m); push: value = [fx, fy, fz] (world, N)
+      const bool push = type == "push";
+      cmd.kind = push ? CommandKind::kPush : CommandKind::kTarget;
+      const char* rule = push ? "push: value must be [fx, fy, fz], three finite numbers (N, world frame)"
+                              : "target: value must be a finite number or [kappa_theta, kappa_q] (rad/m)";
+      const nlohmann::json* v = j.contains("value") ? &j["value"] : nullptr;
+      bool good = v != nullptr;
+      if (good && v->is_number() && !push) {
+        cmd.vec[0] = v->get<double>();
+      } else if (good && v->is_array() && v->size() >= 1 && v->size() <= (push ? 3u : 2u) &&
+                 (!push || v->size() == 3)) {
+        for (std::size_t i = 0; i < v->size(); ++i) {
+          if (!(*v)[i].is_number()) good = false;
+          else cmd.vec[i] = (*v)[i].get<double>();
+        }
+      } else {
+        good = false;
+      }
+      for (double x : cmd.vec) good = good && std::isfinite(x);
+      if (!good) {
+        reply_error(c, rule);
+        return 1;
+      }
+    } else if (type == "lock" || type == "unlock") {
+      cmd.kind = type == "lock" ? CommandKind::kLock : CommandKind::kUnlock;
+      if (!j.contains("segment") || !j["segment"].is_number_integer() || j["segment"].get<long long>() < 1 ||
+          j["segment"].get<long long>() > 1000000) {
+        reply_error(c, type + ": segment must be an integer >= 1 (1-based)");
+        return 1;
+      }
+      cmd.value = static_cast<double>(j["segment"].get<long long>());
     } else {
-      reply_error(c, "unknown command type '" + type + "' (pause, resume, step, speed)");
+      reply_error(c, "unknown command type '" + type + "' (pause, resume, step, speed, target, push, lock, unlock)");
       return 1;
     }
     if (self->live->finished()) {

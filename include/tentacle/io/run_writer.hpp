@@ -67,6 +67,9 @@ struct RunOptions {
   /// `tentacle rig serve`), attached after make_data with its instants every command_period_steps steps.
   CommandSource* command_source = nullptr;
   int command_period_steps = 1;
+  /// When set, changes the physics between steps (sim/perturbation.hpp: the viewer's live commands, or their
+  /// replay by `tentacle run --commands`), as RunControl::perturbation.
+  PerturbationSource* perturbation = nullptr;
 };
 
 struct RunOutcome {

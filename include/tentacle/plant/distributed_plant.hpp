@@ -181,6 +181,10 @@ struct DistributedData {
   std::array<Eigen::VectorXd, 2> rv, i2, g1, g2, wk, vk;
   std::array<std::array<Eigen::VectorXd, 4>, 2> kw, kv;  // RK4 stages
   std::array<Eigen::VectorXd, 2> h;      ///< gravity term h at the nodes (n_nodes), N
+  /// A point force at the tip s = l, base coordinates, N (zero: none): a live push (sim/perturbation.hpp
+  /// set_tip_force), held until changed. It enters h like a constant tip load of DistributedModel::load_resultant
+  /// (added to the resultant R_i of every node, plant/loads.hpp); a planar arm reads its x and z components.
+  Eigen::Vector3d tip_force = Eigen::Vector3d::Zero();
 };
 
 /// Compiles the plant for the given lock patterns (one layout per entry). Validates its inputs first and throws

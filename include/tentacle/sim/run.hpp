@@ -11,7 +11,8 @@
 ///   const RunSummary s = run(model, data, observers);
 ///
 /// The loop, per step: step(model, data) (sim/simulation.hpp); if the state is valid, check_warnings, the
-/// per-phase metrics, then every observer's on_step; then the stop request and the progress callback. It
+/// per-phase metrics, then every observer's on_step, then (still running) RunControl::perturbation's apply; then the
+/// stop request and the progress callback. It
 /// allocates nothing itself inside the loop (the metrics' storage is reserved before the first step).
 /// Every failure (numerical, a design, a controller that failed: RunStatus::kControllerFailed) ends the loop the
 /// same way: no on_step for the failed step, then on_finish. A Data that make_data returned already stopped (the
@@ -32,6 +33,7 @@
 #include <vector>
 
 #include "tentacle/sim/observer.hpp"
+#include "tentacle/sim/perturbation.hpp"
 #include "tentacle/sim/simulation.hpp"
 #include "tentacle/sim/warnings.hpp"
 
@@ -70,6 +72,9 @@ struct RunControl {
   std::function<void(double t, double t_end)> progress;
   double progress_after_seconds = 2.0;
   double progress_every_seconds = 0.5;
+  /// When non-null, its apply(m, d) runs after the observers' on_start and after every step's observers while the
+  /// run is running (sim/perturbation.hpp): the one place where the loop lets a caller change the physics.
+  PerturbationSource* perturbation = nullptr;
 };
 
 /// The controller's error of the theta channel in the state `d` holds, as the per-phase metrics read it (and the

@@ -65,7 +65,8 @@ void aba_kinematics(const ChainModel& m, ChainData::Work& w, const Eigen::Vector
 }
 
 /// Adds the external tip couple (base coordinates, w.tip_couple), the external loads (constant world
-/// forces on the vertebrae, ChainModel::load_force / load_lever) and the absolute drag to pA.
+/// forces on the vertebrae, ChainModel::load_force / load_lever), the live tip force (w.tip_force) and the
+/// absolute drag to pA.
 template <class S>
 void aba_external(const ChainModel& m, ChainData::Work& w) {
   auto A = arrays(m, w, S{});
@@ -76,6 +77,10 @@ void aba_external(const ChainModel& m, ChainData::Work& w) {
       const int k = i * m.dofs_per_joint + m.dofs_per_joint - 1;  // the vertebra's body frame
       A.pA[k] -= S::load(m.load_force[i], m.load_lever[i], w.R[k]);
     }
+  if (w.tip_force.squaredNorm() > 0.0) {  // a live tip push (ChainInput::tip_force): a point load at s = l
+    const int i = m.n_links - 1;
+    A.pA[last] -= S::load(w.tip_force, (m.geometry.length - m.s_start[i]) * w.tip_force, w.R[last]);
+  }
   const double c = m.spec.drag * m.spacing;
   if (c > 0.0)
     for (int k = m.dofs_per_joint - 1; k < m.n_dof; k += m.dofs_per_joint) A.pA[k] -= S::angular_drag(A.v[k], c);

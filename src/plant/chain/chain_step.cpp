@@ -127,6 +127,7 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
     w.x = w.dv / h;
     ci::aba_kinematics<S>(m, w, w.q_th, w.v_th);
     w.tip_couple = m.spec.actuator == ChainActuator::kTipCouple ? ci::tip_couple_base(m, w, u.torque) : Eigen::Vector3d::Zero();
+    w.tip_force = u.tip_force;
     if (m.spec.actuator == ChainActuator::kTipCouple) d.applied_torque = u.torque;
     ci::aba_external<S>(m, w);
     joint_forces(m, d, u, th * h);

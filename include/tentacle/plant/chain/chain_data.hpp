@@ -29,6 +29,10 @@ struct ChainInput {
   std::vector<double> pressure;            ///< commanded gauge pressure per segment, Pa (size
                                            ///< n_segments; clamped to [0, max_pressure]); 0 = released,
                                            ///< spec.pneumatic.max_pressure = locked
+  /// A point force at the tip (s = l, on the last vertebra: the wrench a constant `loads:` point force at the tip
+  /// gives, ChainModel::load_force / load_lever), base coordinates, N; zero = none. Set between steps by a live
+  /// push (sim/perturbation.hpp set_tip_force); not part of chain_energy's potential (it may change at any time).
+  Eigen::Vector3d tip_force = Eigen::Vector3d::Zero();
 };
 
 /// An input of the right size, all zero.
@@ -96,6 +100,7 @@ struct ChainData {
     std::vector<Eigen::Vector3d> p;       ///< base position of each DOF frame origin
     std::vector<Eigen::Vector3d> omega;   ///< angular velocity of each DOF frame, base coords
     Eigen::Vector3d tip_couple = Eigen::Vector3d::Zero();  ///< base coords
+    Eigen::Vector3d tip_force = Eigen::Vector3d::Zero();   ///< ChainInput::tip_force of the step, base coords
   } work;
 };
 
