@@ -99,6 +99,65 @@ TEST_F(CliView, LiveRunEqualsPlainRunAndLogsTheCommands) {
   EXPECT_NE(live.err().find("the run has ended; still serving"), std::string::npos) << live.err();
 }
 
+TEST_F(CliView, CommandsReplayALiveSessionsPhysicsBitForBit) {
+  Background live(tmp.path(),
+                  concat({"run", "--quiet", "--out", "live", "--view", "--as-fast", "--paused", "--view-port", "0"},
+                         tiny_run_sets()),
+                  "live");
+  const auto [port, token] = wait_url(live);
+  ASSERT_GT(port, 0) << live.out() << live.err();
+  const std::string host = "127.0.0.1:" + std::to_string(port);
+  WsClient ws(port, "/api/live?token=" + token, host, "http://" + host);
+  ASSERT_EQ(ws.status(), 101) << ws.head();
+  ws.send_text(R"({"type":"target","value":-2.5})");
+  EXPECT_EQ(nlohmann::json::parse(ws.next_matching(1, "\"ack\"").data)["step"], 0);
+  ws.send_text(R"({"type":"lock","segment":1})");  // the distributed plant: refused, not logged
+  EXPECT_NE(ws.next_matching(1, "\"error\"").data.find("live locking needs plant.kind = chain"), std::string::npos);
+  ws.send_text(R"({"type":"step","n":40})");
+  EXPECT_EQ(nlohmann::json::parse(ws.next_matching(1, "\"ack\"").data)["step"], 0);
+  ws.send_text(R"({"type":"push","value":[0.02,0,-0.01]})");
+  EXPECT_EQ(nlohmann::json::parse(ws.next_matching(1, "\"ack\"").data)["step"], 40);
+  ws.send_text(R"({"type":"resume"})");
+  EXPECT_NE(ws.next_matching(1, "\"end\"", 30.0).data.find("\"status\":\"ok\""), std::string::npos);
+  ws.close_now();
+  kill(live.pid(), SIGTERM);
+  EXPECT_EQ(live.wait(20.0), 0) << live.err();
+  EXPECT_EQ(read_text(tmp / "live/commands.csv"),
+            "step,t,command,value\n0,0,target,-2.5 0\n0,0,step,40\n40,0.04,push,0.02 0 -0.01\n40,0.04,resume,\n");
+  const CliResult r = run_cli(tmp.path(), concat({"run", "--quiet", "--out", "replay", "--commands", "live/commands.csv"},
+                                                 tiny_run_sets()));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const char* f : {"timeseries.csv", "shapes.csv", "resolved.yaml"})
+    EXPECT_EQ(read_text(tmp / ("live/" + std::string(f))), read_text(tmp / ("replay/" + std::string(f)))) << f;
+  auto summary = [&](const char* dir) {
+    auto j = nlohmann::json::parse(read_text(tmp / (std::string(dir) + "/summary.json")));
+    j.erase("wall_seconds");
+    return j;
+  };
+  EXPECT_EQ(summary("live"), summary("replay"));
+  make_tiny_run(tmp.path(), "plain");  // the commands changed the run
+  EXPECT_NE(read_text(tmp / "live/timeseries.csv"), read_text(tmp / "plain/timeseries.csv"));
+}
+
+TEST_F(CliView, BadCommandsFilesExit2WithFileAndLine) {
+  write_text(tmp.path() / "bad.csv", "step,t,command,value\n0,0,push,1 2\n5,0.005,jump,\n");
+  const CliResult r = run_cli(tmp.path(), concat({"run", "--out", "x", "--commands", "bad.csv"}, tiny_run_sets()));
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("tentacle run --commands: 2 problems:\n"
+                       "bad.csv:2: push: value = '1 2': must be \"fx fy fz\" (N), space-separated finite numbers\n"
+                       "bad.csv:3: command = 'jump': must be one of pause, resume, step, speed, target, push, lock, "
+                       "unlock\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "x"));
+  const CliResult missing = run_cli(tmp.path(), concat({"run", "--out", "x", "--commands", "none.csv"}, tiny_run_sets()));
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_NE(missing.err.find("--commands = none.csv: cannot read the file"), std::string::npos) << missing.err;
+  const CliResult both =
+      run_cli(tmp.path(), concat({"run", "--out", "x", "--view", "--commands", "bad.csv"}, tiny_run_sets()));
+  EXPECT_EQ(both.rc, 2) << both.err;  // --commands excludes --view: a usage error
+}
+
 TEST_F(CliView, LiveRunAsFastWithoutAPageWritesAnEmptyCommandLog) {
   Background live(tmp.path(), concat({"run", "--quiet", "--out", "live", "--view", "--as-fast"}, tiny_run_sets()),
                   "live");

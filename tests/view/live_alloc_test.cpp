@@ -55,5 +55,43 @@ TEST(LiveStreamAlloc, OnStepAllocatesNothing) {
   EXPECT_EQ(live.commands_csv(), "step,t,command,value\n11,0.011,speed,3\n21,0.021,step,2\n23,0.023,resume,\n");
 }
 
+TEST(LiveStreamAlloc, PushAndLockApplyWithoutAllocating) {
+  // a chain run (locks apply there): on_step, apply() with push, lock and unlock, and the steps under them
+  Diagnostics diags;
+  const ScenarioSpec spec = load_scenario_file(std::string(TENTACLE_SOURCE_DIR) + "/scenarios/paper/experiment.yaml",
+                                               {"phases[0].duration=0.06", "phases[1].duration=0.01",
+                                                "phases[2].duration=0.01", "output.snapshots=[0.0]"},
+                                               diags);
+  ASSERT_TRUE(diags.ok()) << diags.to_string();
+  const Model model = compile(spec);
+  Data data = make_data(model);
+  view::LiveOptions lo;
+  lo.as_fast = true;
+  lo.physics = true;
+  lo.display_hz = 1.0e9;
+  view::LiveStream live(spec, model, lo);
+  live.on_start(model, data);
+  live.apply(model, data);
+  long allocations = 0;
+  for (int k = 0; k < 50 && data.status == RunStatus::kRunning; ++k) {
+    view::Command c;
+    if (k % 10 == 1) c = {view::CommandKind::kPush, 0.0, {0.0, 0.0, -0.01 * k}};
+    if (k % 10 == 4) c = {view::CommandKind::kUnlock, 2.0};
+    if (k % 10 == 7) c = {view::CommandKind::kLock, 2.0};
+    if (k % 10 == 1 || k % 10 == 4 || k % 10 == 7) ASSERT_TRUE(live.submit(c));
+    testing::AllocWindow w;
+    step(model, data);
+    live.on_step(model, data);
+    live.apply(model, data);
+    allocations += w.count();
+  }
+  EXPECT_EQ(data.status, RunStatus::kRunning) << data.message;
+  EXPECT_EQ(allocations, 0);
+  view::LiveEvent e;
+  int acks = 0;
+  while (live.pop_event(e)) acks += e.kind == view::LiveEvent::Kind::kAck;
+  EXPECT_EQ(acks, 15);
+}
+
 }  // namespace
 }  // namespace tentacle::test
