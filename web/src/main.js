@@ -8,6 +8,7 @@ import { Scene } from './scene.js';
 import { ArmView } from './arm.js';
 import { Plots } from './plots.js';
 import { decodeTVF1 } from './tvf1.js';
+import { LiveControls } from './live_controls.js';
 import { embeddedRuns, fetchRuns, sampleShape, seriesValue, phaseAt, makeLiveRun, appendLiveFrame } from './data.js';
 
 const RUN_COLOURS = ['#3d9be9', '#f0883e', '#56c271', '#d05ce3', '#e8d44a', '#e05561'];
@@ -370,9 +371,12 @@ class App {
     ws.onmessage = ev => {
       if (typeof ev.data === 'string') {
         const m = JSON.parse(ev.data);
-        if (m.type === 'hello') { this.liveMeta = m.meta; if (this.runs[0]) this.runs[0].meta = m.meta; hooks.runs = [m.meta]; }
+        if (m.type === 'hello') {
+          this.liveMeta = m.meta; if (this.runs[0]) this.runs[0].meta = m.meta; hooks.runs = [m.meta];
+          if (!this.liveControls) this.liveControls = new LiveControls(this, m.meta, $('view'));
+        }
         else if (m.type === 'end') { this.liveEnded = true; this.dirty = true; if (this.runs[0] && this.runs[0].current) this.runs[0].current.status = m.status; if (this.plots) this.plots.refresh(); }
-        else if (m.type === 'error') console.warn(`tentacle live: ${m.message}`);
+        else if (m.type === 'error') { console.warn(`tentacle live: ${m.message}`); $('hint').textContent = `refused: ${m.message}`; }
         hooks.lastMessage = m;
         hooks.messages.push(m);
         return;
