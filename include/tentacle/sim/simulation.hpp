@@ -38,6 +38,10 @@
 /// external phase begins without allocating. A real-time loop therefore begins its phases off the loop or
 /// accepts that one design (milliseconds) at each controlled phase change (tests/conformance/).
 ///
+/// Perturbations (sim/perturbation.hpp): between steps a caller may set a tip force (DistributedData::tip_force,
+/// ChainInput::tip_force), a new target for the current phase's controller (a redesign, allocating like a phase
+/// start) or a chain segment's pressure command (ChainInput::pressure, until the phase ends); they live in Data.
+///
 /// Plants: `plant.kind = distributed` integrates `Model::plant`; `plant.kind = chain` integrates the vertebra
 /// chain `Model::chain` (plant/chain/) and uses `Model::plant` only as the controllers' design model (the
 /// distributed model of the same scenario: the controllers are designed on the PDE and act on the chain).
