@@ -173,12 +173,14 @@ void add_loads(const DistributedModel& m, const PlantLayout& lay, const Eigen::V
   const bool planar = m.n_channels == 1;
   const int n = m.n_nodes;
   const auto& R = m.load_resultant;
-  const bool has_R = R.cols() > 0;
+  const bool has_R = R.cols() > 0, has_tip = tip.squaredNorm() > 0.0;
   auto at = [&](int i, double& ft, double& fq) {
     const double ct = std::cos(wt(i)), st = std::sin(wt(i));
     const double sq = planar ? 1.0 : std::sin(wq(i)), cq = planar ? 0.0 : std::cos(wq(i));
-    const double r0 = has_R ? R(0, i) + tip(0) : tip(0), r1 = has_R ? R(1, i) + tip(1) : tip(1),
-                 r2 = has_R ? R(2, i) + tip(2) : tip(2);
+    // without a tip force, R_i as it is (the scenario's loads bit for bit)
+    const double r0 = !has_R ? tip(0) : has_tip ? R(0, i) + tip(0) : R(0, i);
+    const double r1 = !has_R ? tip(1) : has_tip ? R(1, i) + tip(1) : R(1, i);
+    const double r2 = !has_R ? tip(2) : has_tip ? R(2, i) + tip(2) : R(2, i);
     ft = sq * (r2 * ct - r0 * st);                          // R . (-sin th sin q, 0, cos th sin q)
     fq = planar ? 0.0 : cq * (r0 * ct + r2 * st) - r1 * sq;  // R . (cos th cos q, -sin q, sin th cos q)
   };
