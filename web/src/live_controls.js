@@ -19,7 +19,8 @@ export class LiveControls {
     this.app = app;
     this.meta = meta;
     const gui = new GUI({ title: 'live commands', container });
-    Object.assign(gui.domElement.style, { position: 'absolute', left: '0', top: '0', right: 'auto' });
+    // bottom left: the HUD holds the top left, the show panel the top right (a live run has no legend)
+    Object.assign(gui.domElement.style, { position: 'absolute', left: '0', bottom: '0', top: 'auto', right: 'auto' });
     gui.domElement.id = 'live-controls';
     this.gui = gui;
     const ph = (meta.phases && meta.phases[0]) || {};

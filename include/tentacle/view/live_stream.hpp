@@ -23,7 +23,8 @@
 /// Frames: at most `display_hz` times per second of wall time (and at the start, on every pause, each single step
 /// and at the end) on_step evaluates the Monitor row and the shape and writes them into one of two preallocated
 /// slots guarded by sequence counters (a seqlock over a double buffer); latest_frame() copies the newest complete
-/// one on the server's thread. on_step allocates nothing, does no I/O and takes no lock besides the pacing sleep.
+/// one on the server's thread. on_step allocates nothing (but the message of a command it refuses), does no I/O and
+/// takes no lock besides the pacing sleep; apply() allocates only for a target (the redesign) or a refusal.
 
 #include <array>
 #include <atomic>
