@@ -33,6 +33,7 @@ const acks = command => page.evaluate(c => window.tentacle.messages.filter(m => 
 
 test('live: a target sent from the panel moves the tip curvature; a tip drag pushes; both logged', async () => {
   await waitFor(() => window.tentacle.liveFrames >= 1 && window.tentacle.lastLiveFrame.paused);
+  await page.click('#live-controls > .lil-title'); // the panel opens (collapsed at first)
   await page.waitForSelector('#live-target-theta input');
   // a tip drag while paused at t = 0: a push with a force, then zero on release
   const tip = await page.evaluate(() => window.tentacle.tipScreen());

@@ -22,6 +22,7 @@ export class LiveControls {
     // bottom left: the HUD holds the top left, the show panel the top right (a live run has no legend)
     Object.assign(gui.domElement.style, { position: 'absolute', left: '0', bottom: '0', top: 'auto', right: 'auto' });
     gui.domElement.id = 'live-controls';
+    gui.close(); // collapsed at first (its title bar opens it): the view stays clear
     this.gui = gui;
     const ph = (meta.phases && meta.phases[0]) || {};
     const target = ph.target || {};
