@@ -110,6 +110,30 @@ std::string run_summary_json(const ScenarioSpec& spec, const Model& model, const
         {"plant", model.is_chain ? "chain" : "distributed"},
         {"scheme", model.is_chain ? std::string("chain theta-method") : std::string(enum_name(spec.integrator.scheme))}}}};
   summary["performance"] = performance;
+  if (model.is_chain && model.chain.n_objects > 0) {  // contact per object at the end (docs/contact.md)
+    json contact = json::array();
+    int o = -1;
+    for (std::size_t i = 0; i < spec.world.objects.size(); ++i) {
+      const WorldObjectSpec& ob = spec.world.objects[i];
+      if (!ob.contact) continue;
+      ++o;
+      double force = 0.0, friction = 0.0, length = 0.0;
+      json touching = json::array();
+      for (int v = 0; v < model.chain.n_links; ++v) {
+        const ContactSample& c = data.chain.contacts[static_cast<std::size_t>(v * model.chain.n_objects + o)];
+        force += c.normal;
+        friction += c.tangential;
+        if (c.normal > 0.0) length += model.chain.spacing, touching.push_back(v);
+      }
+      contact.push_back({{"name", ob.name.empty() ? "object" + std::to_string(i) : ob.name},
+                         {"kind", enum_name(ob.kind)},
+                         {"grasp_force", force},
+                         {"friction_force", friction},
+                         {"contact_length", length},
+                         {"vertebrae", touching}});
+    }
+    summary["contact"] = contact;
+  }
   json warnings = json::array();
   for (int k = 0; k < kWarningKinds; ++k) {
     const auto kind = static_cast<WarningKind>(k);

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "checks.hpp"
+#include "tentacle/plant/contact_objects.hpp"
 #include "tentacle/scenario/enum_names.hpp"
 #include "tentacle/sensing/sensing_domain.hpp"
 
@@ -21,6 +22,8 @@ using checks::list_text;
 using checks::multiple_of_dt;
 using checks::non_negative;
 using checks::positive;
+
+bool world_fields_ok(const ScenarioSpec& spec);
 
 // What the rules of one section need to know about the rest of the spec.
 struct Context {
@@ -97,7 +100,7 @@ void check_plant(Diagnostics& d, const Context& c) {
     check_gravity_direction(d, p.chain.gravity_direction);
     if (pose.ok() && links_ok && c.l_ok && !p.segments.empty()) {
       const bool loads_ok = std::all_of(c.spec.loads.begin(), c.spec.loads.end(), [](const LoadSpec& x) { return x.force.size() == 3; });
-      d.append(validate_chain(chain_spec(p), chain_geometry(p, loads_ok ? c.spec.loads : std::vector<LoadSpec>{})));
+      d.append(validate_chain(chain_spec(p), chain_geometry(p, loads_ok ? c.spec.loads : std::vector<LoadSpec>{}, world_objects_convertible(c.spec.world) && world_fields_ok(c.spec) ? &c.spec.world : nullptr)));
     }
   }
   positive(d, "plant.length", p.length);
@@ -440,6 +443,124 @@ void check_limits(Diagnostics& d, const Context& c) {
   }
 }
 
+// world.objects and world.contact (docs/contact.md): the fields, then the arm's start against each object.
+void check_world_fields(Diagnostics& d, const WorldSpec& w, int n_segments) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < w.objects.size(); ++i) {
+    const WorldObjectSpec& o = w.objects[i];
+    const std::string at = "world.objects[" + std::to_string(i) + "].";
+    const bool plane = o.kind == WorldObjectSpec::Kind::kPlane;
+    for (const auto& [key, v] : {std::pair{"point", &o.point}, std::pair{"normal", &o.normal}, std::pair{"axis", &o.axis}})
+      if (v->size() != 3) d.add(at + key, list_text(*v), "must have 3 components (x, y, z)");
+    const auto& dir = plane ? o.normal : o.axis;
+    if (dir.size() == 3 && !(std::hypot(dir[0], dir[1], dir[2]) > 0.0))
+      d.add(at + (plane ? "normal" : "axis"), list_text(dir), "must not be the zero vector");
+    if (!plane) positive(d, at + "radius", o.radius);
+    if (o.kind == WorldObjectSpec::Kind::kCylinder) non_negative(d, at + "length", o.length);
+    non_negative(d, at + "friction", o.friction);
+    const std::string name = o.name.empty() ? "object" + std::to_string(i) : o.name;
+    if (!std::all_of(name.begin(), name.end(), [](char ch) { return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_'; }))
+      d.add(at + "name", o.name, "must use only a-z, 0-9 and _ (it names output columns)");
+    else if (!names.insert(name).second)
+      d.add(at + "name", name, "must be unique among world.objects");
+  }
+  const ContactSpec& cs = w.contact;
+  if (cs.max_iterations < 1) d.add("world.contact.max_iterations", std::to_string(cs.max_iterations), "must be >= 1");
+  positive(d, "world.contact.tolerance", cs.tolerance);
+  if (std::isfinite(cs.drift_rate) && !(cs.drift_rate >= 0.0 && cs.drift_rate <= 1.0))
+    d.add("world.contact.drift_rate", format_number(cs.drift_rate), "must be in [0, 1]");
+  non_negative(d, "world.contact.margin", cs.margin);
+  if (!cs.arm_radius.empty() && static_cast<int>(cs.arm_radius.size()) != n_segments)
+    d.add("world.contact.arm_radius", list_text(cs.arm_radius),
+          "must be empty or have one value per segment (" + std::to_string(n_segments) + ")");
+  for (std::size_t k = 0; k < cs.arm_radius.size(); ++k)
+    positive(d, "world.contact.arm_radius[" + std::to_string(k) + "]", cs.arm_radius[k]);
+}
+
+bool world_fields_ok(const ScenarioSpec& spec) {
+  Diagnostics d;
+  check_world_fields(d, spec.world, static_cast<int>(spec.plant.segments.size()));
+  return d.ok();
+}
+
+// The arm's start (the initial shape's backbone at the vertebra joints; a kMode start is taken as straight) against
+// every contact object: the base inside or touching an object, or the arm inside one, is an error; an arm that starts
+// touching (gap within 1 um) a warning.
+void check_world(Diagnostics& d, const Context& c) {
+  const ScenarioSpec& sp = c.spec;
+  const PlantSpec& p = sp.plant;
+  check_world_fields(d, sp.world, static_cast<int>(p.segments.size()));
+  bool any_contact = false;
+  for (std::size_t i = 0; i < sp.world.objects.size(); ++i) {
+    if (!sp.world.objects[i].contact) continue;
+    any_contact = true;
+    if (p.kind != PlantKind::kChain)
+      d.add("world.objects[" + std::to_string(i) + "].contact", "true",
+            "the distributed plant has no contact yet (docs/contact.md): use plant.kind = chain, or contact: false to "
+            "draw the object only");
+  }
+  if (!any_contact || p.kind != PlantKind::kChain || !d.ok() || !c.l_ok || p.vertebrae < 2 ||
+      static_cast<unsigned long long>(p.vertebrae) > sp.limits.max_links || !validate_chain_pose(p).ok() ||
+      p.base_pose.position.size() != 3 || p.base_pose.rotation.size() != 3)
+    return;
+  const ChainGeometry g = chain_geometry(p, {}, &sp.world);
+  const Eigen::Matrix3d rb = g.base_rotation;
+  const Eigen::Vector3d pb = g.base_position;
+  const int n = p.vertebrae;
+  const double ds = c.l / n;
+  const InitialShapeSpec& ini = p.initial;
+  auto angles = [&](double s) -> std::pair<double, double> {
+    const double h = std::numbers::pi / 2;
+    if (ini.kind == InitialShapeSpec::Kind::kConstantCurvature) return {h + ini.kappa[0] * s, h + (p.dimension == 3 ? ini.kappa[1] * s : 0.0)};
+    if (ini.kind == InitialShapeSpec::Kind::kTable && ini.s.size() >= 2 && ini.theta.size() == ini.s.size()) {
+      std::size_t k = 1;
+      while (k + 1 < ini.s.size() && ini.s[k] < s) ++k;
+      const double a = (s - ini.s[k - 1]) / (ini.s[k] - ini.s[k - 1]);
+      const double th = ini.theta[k - 1] + a * (ini.theta[k] - ini.theta[k - 1]);
+      const double q = ini.q.size() == ini.s.size() && p.dimension == 3 ? ini.q[k - 1] + a * (ini.q[k] - ini.q[k - 1]) : h;
+      return {th, q};
+    }
+    return {h, h};
+  };
+  std::vector<Eigen::Vector3d> joints(n + 1, pb);
+  for (int j = 0; j < n; ++j) {
+    const auto [th, q] = angles((j + 0.5) * ds);
+    const Eigen::Vector3d t(std::cos(th) * std::sin(q), std::cos(q), std::sin(th) * std::sin(q));
+    joints[j + 1] = joints[j] + ds * (rb * t);
+  }
+  std::vector<double> radius(n, p.chain.vertebra_radius);
+  if (!g.arm_radius.empty())
+    for (int j = 0; j < n; ++j) {
+      std::size_t k = 0;
+      while (k + 1 < p.segments.size() && (j + 0.5) * ds > p.segments[k]) ++k;
+      radius[j] = g.arm_radius[std::min(k, g.arm_radius.size() - 1)];
+    }
+  int index = -1;
+  for (std::size_t i = 0; i < sp.world.objects.size(); ++i) {
+    if (!sp.world.objects[i].contact) continue;
+    const ContactObject& o = g.objects[++index];
+    const std::string at = "world.objects[" + std::to_string(i) + "]";
+    const double base_gap = object_distance(o, pb) - radius[0];
+    if (base_gap < 1e-6) {
+      d.add(at, format_number(base_gap), "overlaps the arm's base (gap of the clamp point " + format_number(base_gap) +
+                                             " m, the arm radius included): move the object or the base");
+      continue;
+    }
+    double worst = std::numeric_limits<double>::infinity();
+    int at_vertebra = 0;
+    for (int j = 0; j < n; ++j) {
+      const double gap = capsule_contact(o, joints[j], joints[j + 1], radius[j]).gap;
+      if (gap < worst) worst = gap, at_vertebra = j;
+    }
+    if (worst < -1e-6)
+      d.add(at, format_number(worst), "the arm starts inside the object (vertebra " + std::to_string(at_vertebra) +
+                                          " penetrates by " + format_number(-worst) + " m): move the object or plant.initial");
+    else if (worst < 1e-6)
+      d.add_warning(at, format_number(worst), "the arm starts in contact with the object (vertebra " +
+                                                  std::to_string(at_vertebra) + ")");
+  }
+}
+
 // plant.base_pose (both plants) and the loads list (docs/loads.md).
 void check_base_pose_and_loads(Diagnostics& d, const Context& c) {
   const PlantSpec& p = c.spec.plant;
@@ -539,6 +660,7 @@ Diagnostics validate(const ScenarioSpec& spec, const ValidateOptions& options) {
   check_output(d, c);
   check_limits(d, c);
   check_base_pose_and_loads(d, c);
+  check_world(d, c);
   check_rig(d, spec.rig);
   return checks::drop_inherited(d);
 }

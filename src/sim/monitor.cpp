@@ -39,6 +39,16 @@ Monitor::Monitor(const Model& m) {
       for (const char* c : {"_kappa", "_kappa_rate", "_true", "_counts"}) names_.push_back("film" + std::to_string(f) + c);
     for (int k = 0; k < m.chain.n_segments; ++k) names_.push_back("pressure" + std::to_string(k));
     names_.push_back("stick_dofs");
+    // contact (docs/contact.md): per contact object its grasp force and contact length, then per vertebra
+    for (std::size_t i = 0; i < m.spec.world.objects.size(); ++i) {
+      const WorldObjectSpec& o = m.spec.world.objects[i];
+      if (!o.contact) continue;
+      const std::string base = "contact_" + (o.name.empty() ? "object" + std::to_string(i) : o.name);
+      names_.push_back(base + "_force");
+      names_.push_back(base + "_length");
+      for (int v = 0; v < m.chain.n_links; ++v) names_.push_back(base + "_fn" + std::to_string(v));
+      for (int v = 0; v < m.chain.n_links; ++v) names_.push_back(base + "_ft" + std::to_string(v));
+    }
     scratch_chain_ = d_template(m);
   }
   if (network_) {
@@ -125,6 +135,19 @@ void Monitor::evaluate(const Model& m, const Data& d, std::vector<double>& row, 
     }
     for (int seg = 0; seg < m.chain.n_segments; ++seg) put(d.chain.pressure[static_cast<std::size_t>(seg)]);
     put(d.chain.stats.stick_dofs);
+    const int no = m.chain.n_objects, nl = m.chain.n_links;
+    for (int o = 0; o < no; ++o) {
+      double force = 0.0, length = 0.0;
+      for (int v = 0; v < nl; ++v) {
+        const ContactSample& c = d.chain.contacts[static_cast<std::size_t>(v * no + o)];
+        force += c.normal;
+        if (c.normal > 0.0) length += m.chain.spacing;
+      }
+      put(force);
+      put(length);
+      for (int v = 0; v < nl; ++v) put(d.chain.contacts[static_cast<std::size_t>(v * no + o)].normal);
+      for (int v = 0; v < nl; ++v) put(d.chain.contacts[static_cast<std::size_t>(v * no + o)].tangential);
+    }
   }
   // angle network
   Channels wsv{0, 0}, wsv_rate{0, 0}, kappa_hat{0, 0};

@@ -114,7 +114,7 @@ Model compile(const ScenarioSpec& spec) {
   m.is_chain = spec.plant.kind == PlantKind::kChain;
   if (!m.is_chain) set_distributed_loads(m.plant, resolve_loads(spec.loads, spec.plant.length));  // loads, base pose
   if (m.is_chain) {
-    m.chain = compile_chain(chain_spec(spec.plant), chain_geometry(spec.plant, spec.loads));
+    m.chain = compile_chain(chain_spec(spec.plant), chain_geometry(spec.plant, spec.loads, &spec.world));
     m.n_films = m.chain.n_segments;
     m.basis.kind = BackboneBasis::Kind::kSpans;
     m.basis.start = Eigen::Map<const Eigen::VectorXd>(m.chain.s_start.data(), m.chain.n_links);

@@ -57,6 +57,7 @@ const char* to_string(WarningKind k) {
     case WarningKind::kUnderResolved: return "under_resolved_shape";
     case WarningKind::kTorqueSaturation: return "torque_saturation";
     case WarningKind::kSingularPosition: return "singular_position";
+    case WarningKind::kContactNotConverged: return "contact_not_converged";
   }
   return "unknown";
 }
@@ -99,6 +100,8 @@ void check_warnings(const Model& m, Data& d) noexcept {
     }
     if (d.chain.stats.face_contact > 0)
       w.note(WarningKind::kFaceContact, t, static_cast<double>(d.chain.stats.face_contact));
+    if (d.chain.stats.contact_unconverged > 0)
+      w.note(WarningKind::kContactNotConverged, t, static_cast<double>(d.chain.stats.contact_unconverged));
   }
 
   const double step_angle = largest_tangent_step(m, d);
@@ -142,6 +145,9 @@ std::string warning_message(WarningKind k, const WarningStat& s) {
       return "torque saturation: the command sat at controller.torque_limit" + when + " (|tau| = " + v + " N m)";
     case WarningKind::kSingularPosition:
       return "singular position: the arm reached the chart singularity sin q = 0 (theta undefined)" + when;
+    case WarningKind::kContactNotConverged:
+      return "contact solve not converged: projected Gauss-Seidel stopped at world.contact.max_iterations" + when +
+             " (up to " + v + " substeps in a step): raise world.contact.max_iterations or world.contact.tolerance";
   }
   return "unknown warning";
 }

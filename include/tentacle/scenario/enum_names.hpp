@@ -83,6 +83,11 @@ template <> struct EnumNames<ChainActuator> {
                                                    std::pair{ChainActuator::kTendonIdeal, "tendon_ideal"},
                                                    std::pair{ChainActuator::kTendonMotor, "tendon_motor"});
 };
+template <> struct EnumNames<WorldObjectSpec::Kind> {
+  static constexpr auto table = detail::enum_table(std::pair{WorldObjectSpec::Kind::kPlane, "plane"},
+                                                   std::pair{WorldObjectSpec::Kind::kSphere, "sphere"},
+                                                   std::pair{WorldObjectSpec::Kind::kCylinder, "cylinder"});
+};
 template <> struct EnumNames<LoadSpec::Kind> {
   static constexpr auto table = detail::enum_table(std::pair{LoadSpec::Kind::kPoint, "point"},
                                                    std::pair{LoadSpec::Kind::kDistributed, "distributed"});

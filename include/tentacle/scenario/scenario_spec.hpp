@@ -253,9 +253,38 @@ struct CylinderSpec {
   bool operator==(const CylinderSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 
+/// A rigid object in the world (issue 13; docs/contact.md). World frame, SI. With contact = true the chain plant
+/// keeps the arm out of it (unilateral contact, Coulomb friction); contact = false only draws it.
+struct WorldObjectSpec {
+  enum class Kind { kPlane, kSphere, kCylinder };
+  Kind kind = Kind::kPlane;
+  std::string name;                        ///< label of its output columns, [a-z0-9_]; empty: object<i>
+  std::vector<double> point{0.0, 0.0, 0.0};   ///< plane: a point on it; sphere: centre; cylinder: a point on the
+                                              ///< axis (finite: the middle of the axis) (3), m
+  std::vector<double> normal{0.0, 0.0, 1.0};  ///< plane: outward normal (3, non-zero; normalised); the arm stays on its side
+  std::vector<double> axis{0.0, 1.0, 0.0};    ///< cylinder: axis direction (3, non-zero; normalised)
+  double radius = 0.0;                     ///< sphere, cylinder: m, > 0
+  double length = 0.0;                     ///< cylinder: axis length, m, >= 0; 0 = infinite (finite: rounded ends)
+  double friction = 0.5;                   ///< Coulomb coefficient mu, >= 0 (static = kinetic)
+  bool contact = true;                     ///< false: drawn only, not simulated
+  bool operator==(const WorldObjectSpec&) const = default;  ///< field-by-field, exact
+};
+
+/// The contact solver (projected Gauss-Seidel at velocity level, docs/contact.md) and the arm's contact radius.
+struct ContactSpec {
+  int max_iterations = 100;                ///< Gauss-Seidel sweeps per solve, >= 1 (the cap; hitting it is a warning)
+  double tolerance = 1.0e-8;               ///< converged when no impulse changes by more than this in a sweep, N s, > 0
+  double drift_rate = 0.2;                 ///< fraction of a penetration removed per substep, [0, 1]
+  double margin = 0.01;                    ///< gap below which a (vertebra, object) pair enters the solve, m, >= 0
+  std::vector<double> arm_radius;          ///< the arm's radius per segment, m (> 0); empty: plant.chain.vertebra_radius
+  bool operator==(const ContactSpec&) const = default;  ///< field-by-field, exact
+};
+
 /// World geometry around the arm.
 struct WorldSpec {
-  CylinderSpec cylinder;
+  CylinderSpec cylinder;                   ///< drawn only (Problem B's figures); world.objects supersedes it
+  std::vector<WorldObjectSpec> objects;    ///< objects the arm touches (or, contact = false, that are drawn)
+  ContactSpec contact;
   bool operator==(const WorldSpec&) const = default;  ///< field-by-field, exact (round-trip tests)
 };
 

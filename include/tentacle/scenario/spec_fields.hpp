@@ -12,8 +12,8 @@
 ///   v.value(key, x)      a leaf: double, int, unsigned long long, bool, std::string, Channels,
 ///                        std::vector<double>, std::vector<int>, or a NamedEnum (enum_names.hpp);
 ///   v.section(key, sub)  a nested struct; the visitor recurses with describe(child_visitor, sub);
-///   v.list(key, items)   a list of structs: `phases` (std::vector<PhaseSpec>) and `loads`
-///                        (std::vector<LoadSpec>);
+///   v.list(key, items)   a list of structs: `phases` (std::vector<PhaseSpec>), `loads`
+///                        (std::vector<LoadSpec>) and `world.objects` (std::vector<WorldObjectSpec>);
 ///   retired(v, key, use) a key that was removed: calls v.retired(key, use) if the visitor has it
 ///                        (the reader: an error naming `use`, the field that replaced it; the
 ///                        override path checker: a known leaf, so the reader reports it); others skip.
@@ -268,9 +268,33 @@ void describe(V& v, S& p) {
   v.value("radius", p.radius);
 }
 
+template <class V, SpecOf<WorldObjectSpec> S>
+void describe(V& v, S& p) {
+  v.value("kind", p.kind);
+  v.value("name", p.name);
+  v.value("point", p.point);
+  v.value("normal", p.normal);
+  v.value("axis", p.axis);
+  v.value("radius", p.radius);
+  v.value("length", p.length);
+  v.value("friction", p.friction);
+  v.value("contact", p.contact);
+}
+
+template <class V, SpecOf<ContactSpec> S>
+void describe(V& v, S& p) {
+  v.value("max_iterations", p.max_iterations);
+  v.value("tolerance", p.tolerance);
+  v.value("drift_rate", p.drift_rate);
+  v.value("margin", p.margin);
+  v.value("arm_radius", p.arm_radius);
+}
+
 template <class V, SpecOf<WorldSpec> S>
 void describe(V& v, S& p) {
   v.section("cylinder", p.cylinder);
+  v.list("objects", p.objects);
+  v.section("contact", p.contact);
 }
 
 template <class V, SpecOf<LimitsSpec> S>

@@ -16,7 +16,10 @@
 ///  kappa_m), kappa_err_rate_<ch>; either theorem: eta_<ch> (3.39) [rad^2/m^2] and J_<ch> (A1.2) [1/m], V.
 /// Chain runs add: tau_cmd_<ch> (the commanded torque; tau_<ch> is what the actuator delivers), current_<ch> [A],
 ///  film<k>_kappa, film<k>_kappa_rate (the delivered thick-film reading of segment k+1 and its rate), film<k>_true
-///  (the film span's true curvature), film<k>_counts (ADC), pressure<k> [Pa], stick_dofs (joints held by friction).
+///  (the film span's true curvature), film<k>_counts (ADC), pressure<k> [Pa], stick_dofs (joints held by friction);
+///  per contact object <o> of world.objects (its name, else object<i>): contact_<o>_force (the grasp force, the sum of
+///  the vertebrae's normal forces, N), contact_<o>_length (vertebrae with a positive normal force times the spacing,
+///  m), contact_<o>_fn<v> and contact_<o>_ft<v> (vertebra v's normal force and |friction force|, N; docs/contact.md).
 /// 3-D runs add: singular (1 when some sample sits at the chart singularity sin q = 0, where theta is undefined and
 ///  the controllers' angle readings lose meaning: the "singular position" of Theorems 1 and 2; summary.json warns).
 /// A column that does not apply in a phase (a Theorem 2 error during a Theorem 1 phase) is absent

@@ -24,6 +24,8 @@
 ///  - kTorqueSaturation: a sampled controller's command sits at controller.torque_limit. Measure: |tau|, N m.
 ///  - kSingularPosition: some sample at the chart singularity sin q = 0 (3-D; theta undefined there, the
 ///    "singular position" of Theorems 1 and 2). Measure: 1.
+///  - kContactNotConverged: the chain's contact solve (world.objects, docs/contact.md) stopped at
+///    world.contact.max_iterations sweeps in an accepted substep. Measure: such substeps in one step.
 
 #include <array>
 #include <string>
@@ -41,8 +43,9 @@ enum class WarningKind {
   kUnderResolved,
   kTorqueSaturation,
   kSingularPosition,
+  kContactNotConverged,
 };
-inline constexpr int kWarningKinds = 7;
+inline constexpr int kWarningKinds = 8;
 
 /// snake_case name of the kind, as in summary.json ("sampled_loop_unstable", ...).
 const char* to_string(WarningKind k);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tentacle {
@@ -36,7 +37,16 @@ ChainSpec chain_spec(const PlantSpec& plant) {
   return c;
 }
 
-ChainGeometry chain_geometry(const PlantSpec& plant, const std::vector<LoadSpec>& loads) {
+bool world_objects_convertible(const WorldSpec& world) {
+  for (const WorldObjectSpec& o : world.objects) {
+    if (o.point.size() != 3 || o.normal.size() != 3 || o.axis.size() != 3) return false;
+    const auto& dir = o.kind == WorldObjectSpec::Kind::kPlane ? o.normal : o.axis;
+    if (!(std::hypot(dir[0], dir[1], dir[2]) > 0.0)) return false;
+  }
+  return true;
+}
+
+ChainGeometry chain_geometry(const PlantSpec& plant, const std::vector<LoadSpec>& loads, const WorldSpec* world) {
   if (!validate_chain_pose(plant).ok()) throw std::invalid_argument("chain_geometry: invalid pose vectors");
   const ChainSpec& c = plant.chain;
   ChainGeometry g;
@@ -49,6 +59,27 @@ ChainGeometry chain_geometry(const PlantSpec& plant, const std::vector<LoadSpec>
   g.base_position = Eigen::Vector3d(bp[0], bp[1], bp[2]);
   g.base_rotation = rotation_from_vector(plant.base_pose.rotation);
   g.loads = resolve_loads(loads, plant.length);
+  if (world != nullptr) {
+    if (!world_objects_convertible(*world)) throw std::invalid_argument("chain_geometry: invalid world.objects vectors");
+    for (const WorldObjectSpec& o : world->objects) {
+      if (!o.contact) continue;
+      ContactObject c;
+      c.kind = o.kind == WorldObjectSpec::Kind::kPlane    ? ContactObject::Kind::kPlane
+               : o.kind == WorldObjectSpec::Kind::kSphere ? ContactObject::Kind::kSphere
+                                                          : ContactObject::Kind::kCylinder;
+      c.point = Eigen::Vector3d(o.point[0], o.point[1], o.point[2]);
+      const auto& dir = o.kind == WorldObjectSpec::Kind::kPlane ? o.normal : o.axis;
+      c.direction = Eigen::Vector3d(dir[0], dir[1], dir[2]).normalized();
+      c.radius = o.radius;
+      c.half_length = o.length > 0.0 ? 0.5 * o.length : std::numeric_limits<double>::infinity();
+      if (o.length < 0.0 || std::isnan(o.length)) c.half_length = 0.5 * o.length;  // validate_chain names it
+      c.friction = o.friction;
+      g.objects.push_back(c);
+    }
+    const ContactSpec& cs = world->contact;
+    g.contact = ContactSettings{cs.max_iterations, cs.tolerance, cs.drift_rate, cs.margin};
+    g.arm_radius = cs.arm_radius;
+  }
   return g;
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/LU>
 
+#include "contact.hpp"
 #include "forces.hpp"
 #include "internal.hpp"
 
@@ -130,10 +131,15 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
     if (m.spec.actuator == ChainActuator::kTipCouple) d.applied_torque = u.torque;
     ci::aba_external<S>(m, w);
     joint_forces(m, d, u, th * h);
+    ci::contact_add_forces(m, w, h);
     for (int k = 0; k < m.n_dof; ++k)
       if (w.mode[k]) w.x(k) = -w.v0(k) / h;
     ci::aba_solve<S>(m, w, w.tau, w.armature, w.mode, w.x, w.lambda);
     motor_correction<S>(m, w, th * h);
+    if (w.n_contacts > 0) {  // contact impulses on the end-of-substep velocities (contact.hpp)
+      if (!w.delassus_ready) ci::contact_delassus<S>(m, w);
+      ci::contact_solve(m, d, h);
+    }
     w.dv_new = h * w.x;
     if (!w.dv_new.allFinite()) return false;
     // Active set of stick/slip (velocity-level Coulomb friction with a static bound).
@@ -151,6 +157,7 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
         if (w.flips[k] >= kBoundaryFlips) w.mode[k] = 0, w.dv_new(k) = 0.0;
       }
     }
+    if (changed) w.delassus_ready = false;  // the stuck DOFs changed: W is rebuilt on the new modes
     if (changed && ++switches > max_switches) return false;
     const double err = (w.dv_new - w.dv).cwiseAbs().maxCoeff();
     w.dv = w.dv_new;
@@ -171,7 +178,12 @@ bool substep(const ChainModel& m, ChainData& d, double h, const ChainInput& u, i
   w.stick0 = d.stick;
   advance_slow_states(m, d, h, u);
   ++d.stats.substeps;
+  if (m.n_objects > 0) {  // contact candidates at the start configuration
+    ci::aba_kinematics<S>(m, w, w.q0, w.v0);
+    ci::contact_prepare(m, d, h);
+  }
   if (try_substep<S>(m, d, h, u)) {
+    ci::contact_accept(m, d, h);
     d.v = w.v0 + w.dv;
     d.q = w.q0 + h * (w.v0 + m.spec.integrator.theta * w.dv);
     for (int k = 0; k < m.n_dof; ++k) {
@@ -187,6 +199,7 @@ bool substep(const ChainModel& m, ChainData& d, double h, const ChainInput& u, i
   d.current = w.current0;
   d.stick = w.stick0;
   w.warm.setZero();
+  std::fill(w.pair_force.begin(), w.pair_force.end(), Eigen::Vector3d::Zero());
   if (depth >= m.spec.integrator.max_halvings) return false;
   ++d.stats.halvings;
   return substep<S>(m, d, 0.5 * h, u, depth + 1) && substep<S>(m, d, 0.5 * h, u, depth + 1);

@@ -115,6 +115,19 @@ ChainModel compile_chain(const ChainSpec& spec, const ChainGeometry& geometry) {
     }
   }
 
+  // Contact: objects in base coordinates, the capsule radius of each vertebra (its segment's arm radius).
+  m.n_objects = static_cast<int>(geometry.objects.size());
+  m.contact_rows = m.dimension == 2 ? 2 : 3;
+  m.contact_radius.assign(m.n_links, spec.vertebra_radius);
+  if (!geometry.arm_radius.empty())
+    for (int i = 0; i < m.n_links; ++i) m.contact_radius[i] = geometry.arm_radius[m.segment_of[i]];
+  for (ContactObject o : geometry.objects) {
+    const Eigen::Matrix3d rt = geometry.base_rotation.transpose();
+    o.point = rt * (o.point - geometry.base_position);
+    o.direction = (rt * o.direction).normalized();
+    m.objects_base.push_back(o);
+  }
+
   // Cables: theta pair on the base -X / +X sides, q pair (3-D) on the -Y / +Y sides.
   if (spec.actuator != ChainActuator::kTipCouple) {
     const double rc = spec.tendon.cable_radius;

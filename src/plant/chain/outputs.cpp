@@ -126,6 +126,20 @@ ChainData make_chain_data(const ChainModel& m) {
   w.R.assign(n, Eigen::Matrix3d::Identity());
   w.p.assign(n, Eigen::Vector3d::Zero());
   w.omega.assign(n, Eigen::Vector3d::Zero());
+  // contact: every (vertebra, object) pair may be a candidate at once
+  const int pairs = m.n_links * m.n_objects, rows = pairs * m.contact_rows;
+  d.contacts.assign(pairs, ContactSample{});
+  for (auto& c : d.contacts) c.gap = m.geometry.contact.margin + 1.0;
+  w.c_pair.assign(pairs, 0), w.c_body.assign(pairs, 0);
+  w.c_mu.assign(pairs, 0.0), w.c_bias.assign(pairs, 0.0), w.c_gap.assign(pairs, 0.0);
+  w.c_dir.assign(rows, Eigen::Vector3d::Zero());
+  w.c_point.assign(pairs, Eigen::Vector3d::Zero());
+  w.c_J = Eigen::MatrixXd::Zero(n, rows);
+  w.c_Z = Eigen::MatrixXd::Zero(n, rows);
+  w.c_LZ = Eigen::MatrixXd::Zero(n, rows);
+  w.c_W = Eigen::MatrixXd::Zero(rows, rows);
+  for (Eigen::VectorXd* x : {&w.c_P, &w.c_applied, &w.c_u, &w.c_dP}) *x = Eigen::VectorXd::Zero(rows);
+  w.pair_force.assign(pairs, Eigen::Vector3d::Zero());
   ci::update_outputs(m, d, false);
   return d;
 }
@@ -136,6 +150,7 @@ void chain_set_state(const ChainModel& m, ChainData& d, const Eigen::VectorXd& q
   d.q = q;
   d.v = v;
   std::fill(d.stick.begin(), d.stick.end(), 0);
+  std::fill(d.work.pair_force.begin(), d.work.pair_force.end(), Eigen::Vector3d::Zero());
   d.work.warm.setZero();
   ci::update_outputs(m, d, false);
 }

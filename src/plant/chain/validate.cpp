@@ -135,6 +135,29 @@ Diagnostics validate_chain(const ChainSpec& c, const ChainGeometry& g) {
             "must be <= the shortest segment minus half a vertebra = " + format_number(shortest - 0.5 * spacing));
   }
 
+  for (std::size_t i = 0; i < g.objects.size(); ++i) {
+    const ContactObject& o = g.objects[i];
+    const std::string at = "world.objects[" + std::to_string(i) + "].";
+    if (!o.point.allFinite()) d.add(at + "point", "", "must be finite");
+    if (!(o.direction.norm() > 0.0) || !o.direction.allFinite())
+      d.add(at + (o.kind == ContactObject::Kind::kPlane ? "normal" : "axis"), "", "must be a finite non-zero vector");
+    if (o.kind != ContactObject::Kind::kPlane && !(o.radius > 0.0 && std::isfinite(o.radius)))
+      d.add(at + "radius", format_number(o.radius), "must be > 0");
+    if (!(o.friction >= 0.0) || !std::isfinite(o.friction)) d.add(at + "friction", format_number(o.friction), "must be >= 0");
+    if (!(o.half_length > 0.0)) d.add(at + "length", format_number(2.0 * o.half_length), "must be > 0 (0 in the file: infinite)");
+  }
+  if (!g.arm_radius.empty() && g.arm_radius.size() != g.segments.size())
+    d.add("world.contact.arm_radius", std::to_string(g.arm_radius.size()) + " values",
+          "must have one value per segment (" + std::to_string(g.segments.size()) + ") or be empty");
+  for (std::size_t k = 0; k < g.arm_radius.size(); ++k)
+    if (!(g.arm_radius[k] > 0.0) || !std::isfinite(g.arm_radius[k]))
+      d.add("world.contact.arm_radius[" + std::to_string(k) + "]", format_number(g.arm_radius[k]), "must be > 0");
+  const ContactSettings& cs = g.contact;
+  if (cs.max_iterations < 1) d.add("world.contact.max_iterations", std::to_string(cs.max_iterations), "must be >= 1");
+  if (!(cs.tolerance > 0.0)) d.add("world.contact.tolerance", format_number(cs.tolerance), "must be > 0");
+  if (!(cs.drift_rate >= 0.0 && cs.drift_rate <= 1.0)) d.add("world.contact.drift_rate", format_number(cs.drift_rate), "must be in [0, 1]");
+  if (!(cs.margin >= 0.0) || !std::isfinite(cs.margin)) d.add("world.contact.margin", format_number(cs.margin), "must be >= 0");
+
   const auto& it = c.integrator;
   if (!(it.theta >= 0.5 && it.theta <= 1.0))
     d.add("plant.chain.integrator.theta", format_number(it.theta), "must be in [0.5, 1]");

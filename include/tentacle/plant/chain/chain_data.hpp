@@ -54,6 +54,20 @@ struct ChainStepStats {
   bool singular = false;   ///< some vertebra at the chart singularity sin q ~ 0 (theta undefined)
   int face_contact = 0;    ///< joints bent beyond ChainModel::contact_angle at the end of the step:
                            ///< the real vertebra faces would touch there (contact is not modelled)
+  int contacts = 0;        ///< (vertebra, object) pairs with a positive normal force at the end of the step
+  int contact_sweeps = 0;  ///< projected Gauss-Seidel sweeps, summed over the step's solves
+  int contact_unconverged = 0;  ///< substeps whose accepted contact solve stopped at the sweep cap
+  double max_penetration = 0.0; ///< largest penetration -gap (>= 0) at the start of the step's substeps, m
+};
+
+/// The contact between vertebra i and object o in the last substep of a step (ChainData::contacts[i * n_objects + o]).
+/// Forces are the mean over that substep (impulse / h), on the vertebra, world frame magnitudes.
+struct ContactSample {
+  double gap = 0.0;          ///< signed gap at the start of the substep, m (< 0: penetration); margin + 1 if far
+  double normal = 0.0;       ///< normal force lambda_n >= 0, N (pushes the vertebra away from the object)
+  double tangential = 0.0;   ///< |friction force|, N (<= mu lambda_n)
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< total contact force on the vertebra, world frame, N
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< contact point on the arm surface, world frame, m
 };
 
 struct ChainData {
@@ -72,6 +86,7 @@ struct ChainData {
   std::vector<double> cable_tension;            ///< (n_cables), N, >= 0 (cables only pull)
   std::array<double, 2> applied_torque{0.0, 0.0}; ///< kTipCouple: the couple applied; tendons: the
                                                 ///< tension difference times cable_radius, N m
+  std::vector<ContactSample> contacts;          ///< (n_links * n_objects), vertebra-major
   ChainStepStats stats;
 
   // ---- workspace (sized by make_chain_data; not part of the contract) ----
@@ -96,6 +111,20 @@ struct ChainData {
     std::vector<Eigen::Vector3d> p;       ///< base position of each DOF frame origin
     std::vector<Eigen::Vector3d> omega;   ///< angular velocity of each DOF frame, base coords
     Eigen::Vector3d tip_couple = Eigen::Vector3d::Zero();  ///< base coords
+    // contact (sized for every (vertebra, object) pair being active; rows = contact_rows per contact)
+    int n_contacts = 0;                   ///< candidates of this substep
+    bool delassus_ready = false;          ///< W, Z, LZ computed for this substep
+    bool pgs_capped = false;              ///< the last solve stopped at the sweep cap
+    std::vector<int> c_pair;              ///< pair index i * n_objects + o of each candidate
+    std::vector<int> c_body;              ///< DOF frame of the vertebra body of each candidate
+    std::vector<double> c_mu, c_bias, c_gap;   ///< friction, normal velocity target, gap per candidate
+    std::vector<Eigen::Vector3d> c_dir;   ///< base-frame direction of each row (normal, tangent(s))
+    std::vector<Eigen::Vector3d> c_point; ///< base-frame contact point of each candidate
+    Eigen::MatrixXd c_J;                  ///< contact Jacobian, transposed: column r = row r of J (n_dof x rows)
+    Eigen::MatrixXd c_Z, c_LZ;            ///< (M + A)^-1 J^T and the stuck DOFs' holding torques (n_dof x rows)
+    Eigen::MatrixXd c_W;                  ///< Delassus operator J (M + A)^-1 J^T (rows x rows)
+    Eigen::VectorXd c_P, c_applied, c_u, c_dP;  ///< impulses (solved, in tau), contact velocities, change (rows)
+    std::vector<Eigen::Vector3d> pair_force;  ///< warm start: the last accepted force per pair, base frame, N
   } work;
 };
 

@@ -16,7 +16,13 @@ Diagnostics validate_chain_pose(const PlantSpec& plant);
 
 /// The geometry; the pose vectors must be valid (validate_chain_pose), else std::invalid_argument.
 /// Loads: the scenario's `loads` (force vectors of 3 components, else std::invalid_argument).
-ChainGeometry chain_geometry(const PlantSpec& plant, const std::vector<LoadSpec>& loads = {});
+/// World: the objects with contact = true become ContactObjects (names aside; their vectors must have 3 components and
+/// a non-zero normal / axis, else std::invalid_argument), with world.contact's solver settings and arm radius.
+ChainGeometry chain_geometry(const PlantSpec& plant, const std::vector<LoadSpec>& loads = {}, const WorldSpec* world = nullptr);
+
+/// True when chain_geometry() may convert world.objects (every vector of 3 finite-or-not components, normals and axes
+/// non-zero); the scenario validation reports the problems.
+bool world_objects_convertible(const WorldSpec& world);
 
 /// The chain's parameters with the fields the scenario keeps once for both plants filled in:
 /// links = plant.vertebrae, linear_density = plant.rho_b.

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "tentacle/core/diagnostics.hpp"
+#include "tentacle/plant/contact_objects.hpp"
 #include "tentacle/plant/chain_spec.hpp"
 #include "tentacle/plant/loads.hpp"
 
@@ -101,6 +102,12 @@ struct ChainModel {
   std::vector<Eigen::Vector3d> load_force;   ///< F_i: sum of the forces on vertebra i, N
   std::vector<Eigen::Vector3d> load_lever;   ///< G_i: sum of z_j F_j, z_j the point's height above joint i, N m;
                                              ///< the moment about joint i is e_z x (R_i^T G_i) in body coordinates
+
+  // ---- contact (docs/contact.md; empty without objects) ----
+  int n_objects = 0;                          ///< world objects in contact
+  std::vector<ContactObject> objects_base;    ///< geometry.objects in base coordinates
+  std::vector<double> contact_radius;         ///< capsule radius of vertebra i, m (n_links)
+  int contact_rows = 0;                       ///< rows per contact: 2 (2-D: normal, tangent), 3 (3-D)
 
   // ---- precomputed spatial inertia of each DOF body (only the vertebra's last DOF has mass) ----
   std::vector<Eigen::Matrix3d> inertia_planar;                  ///< 2-D: (omega, x, z) form, else empty
