@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 #include "tentacle/plant/chain/chain_step.hpp"
 #include "tentacle/plant/contact_objects.hpp"
 
@@ -82,7 +84,7 @@ TEST(ContactGeometry, DistancesOfEachObjectKind) {
   // a segment crossing the axis obliquely
   c.half_length = std::numeric_limits<double>::infinity();
   const ContactGeometry x = capsule_contact(c, Eigen::Vector3d(0.3, -1, 0.5), Eigen::Vector3d(0.3, 1, 0.7), 0.0);
-  EXPECT_NEAR(x.gap, 0.6 - 0.2, 1e-9);
+  EXPECT_NEAR(x.gap, 0.5 - 0.2, 1e-9);  // the segment end nearest the axis
 }
 
 TEST(ChainContact, CantileverOnAPlaneMatchesThePropFormula) {
@@ -111,8 +113,11 @@ TEST(ChainContact, CantileverOnAPlaneMatchesThePropFormula) {
 }
 
 TEST(ChainContact, ComplementarityHoldsAtEveryStep) {
-  // a chain falling under gravity onto a table with friction: lambda_n >= 0, end velocity of the contact >= 0
-  // along the normal, lambda_n v_n ~ 0, |lambda_t| <= mu lambda_n
+  // a chain falling under gravity onto a table with friction. Per step (one substep) and vertebra, with the
+  // Jacobian rebuilt here from the joint positions at the start of the step (the configuration the solve uses) and
+  // the end-of-step joint rates: lambda_n >= 0; the normal velocity v_n >= b, b = -gap / h for a gap >= 0 (the
+  // contact may close the gap within the step, not cross it) and -drift_rate gap / h for a penetration;
+  // lambda_n (v_n - b) = 0; |lambda_t| <= mu lambda_n; and a resting contact (gap <= 0) has v_n >= 0.
   ChainSpec s = beam_spec(12);
   s.integrator.theta = 0.5;
   s.integrator.max_substep = 1e-3;
@@ -123,30 +128,34 @@ TEST(ChainContact, ComplementarityHoldsAtEveryStep) {
   const ChainModel m = compile_chain(s, g);
   ChainData d = make_chain_data(m);
   const ChainInput u = make_chain_input(m);
-  int touched = 0;
+  const double h = 1e-3;
+  int touched = 0, resting = 0;
+  double worst_gap_velocity = 0.0, worst_product = 0.0;
   for (int step = 0; step < 1500; ++step) {
-    ASSERT_EQ(chain_step(m, d, 1e-3, u), ChainStatus::kOk);
+    const std::vector<Eigen::Vector3d> joints = d.joint_positions;  // the start of the step
+    ASSERT_EQ(chain_step(m, d, h, u), ChainStatus::kOk) << "step " << step;
+    ASSERT_EQ(d.stats.contact_unconverged, 0) << "step " << step;
     for (int i = 0; i < m.n_links; ++i) {
       const ContactSample& c = d.contacts[i];
       EXPECT_GE(c.normal, 0.0);
       EXPECT_LE(c.tangential, 0.4 * c.normal * (1 + 1e-9) + 1e-9);
-      if (c.normal <= 0.0) continue;
-      ++touched;
-      // the contact point's velocity along the normal at the end of the step
-      const int k = i;  // 2-D: one DOF per joint
-      const Eigen::Vector3d pt = c.point;
-      double vn = 0.0;
-      // finite difference of the witness is not available: use the Jacobian from the joint rates
-      Eigen::Vector3d vel = Eigen::Vector3d::Zero();
-      for (int j = 0; j <= k; ++j)
-        vel += d.v(j) * Eigen::Vector3d(0, -1, 0).cross(pt - d.joint_positions[j]);
-      vn = vel.z();
-      EXPECT_GE(vn, -1e-6) << "step " << step << " vertebra " << i;
-      EXPECT_LE(std::abs(c.normal * vn), 1e-5) << "step " << step << " vertebra " << i;
+      if (c.gap > m.geometry.contact.margin) continue;
+      Eigen::Vector3d vel = Eigen::Vector3d::Zero();  // 2-D: joint j turns about -Y through joint j
+      for (int j = 0; j <= i; ++j) vel += d.v(j) * Eigen::Vector3d(0, -1, 0).cross(c.point - joints[j]);
+      const double vn = vel.z(), b = c.gap >= 0.0 ? -c.gap / h : -m.geometry.contact.drift_rate * c.gap / h;
+      EXPECT_GE(vn - b, -1e-6) << "step " << step << " vertebra " << i;
+      worst_gap_velocity = std::min(worst_gap_velocity, vn - b);
+      worst_product = std::max(worst_product, std::abs(c.normal * (vn - b)));
+      if (c.normal > 0.0) ++touched;
+      if (c.normal > 0.0 && c.gap <= 0.0) {
+        ++resting;
+        EXPECT_GE(vn, -1e-6) << "step " << step << " vertebra " << i;
+      }
     }
   }
-  EXPECT_GT(touched, 100);
-  EXPECT_EQ(d.stats.contact_unconverged, 0);
+  EXPECT_GT(touched, 1000);
+  EXPECT_GT(resting, 100);
+  EXPECT_LT(worst_product, 1e-6) << "lambda_n (v_n - b) up to " << worst_product << " W";
   EXPECT_LT(d.stats.max_penetration, 1e-3);
 }
 

@@ -17,6 +17,7 @@
 /// closest to the centre; cylinder: the closest points of [a, b] and the axis (line or segment).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <limits>
 #include <vector>
 
@@ -35,7 +36,9 @@ struct ContactObject {
 /// Solver settings of the velocity-level contact (docs/contact.md).
 struct ContactSettings {
   int max_iterations = 100;   ///< projected Gauss-Seidel sweeps per solve (the cap), >= 1
-  double tolerance = 1.0e-8;  ///< a solve has converged when no impulse changed by more than this (N s), > 0
+  double tolerance = 1.0e-8;  ///< m/s, > 0: a solve has converged when no contact's own velocity changed by more than
+                              ///< this in a sweep (W_rr |dP_r|); the substep's fixed point then accepts velocity
+                              ///< updates of this size too (the joint rates' own tolerance is far tighter)
   double drift_rate = 0.2;    ///< fraction of a penetration removed per substep (Baumgarte at velocity level), [0, 1]
   double margin = 0.01;       ///< gap below which a (vertebra, object) pair enters the solve, m, >= 0
 };

@@ -273,7 +273,7 @@ struct WorldObjectSpec {
 /// The contact solver (projected Gauss-Seidel at velocity level, docs/contact.md) and the arm's contact radius.
 struct ContactSpec {
   int max_iterations = 100;                ///< Gauss-Seidel sweeps per solve, >= 1 (the cap; hitting it is a warning)
-  double tolerance = 1.0e-8;               ///< converged when no impulse changes by more than this in a sweep, N s, > 0
+  double tolerance = 1.0e-8;               ///< converged when no contact velocity changes by more than this in a sweep, m/s, > 0
   double drift_rate = 0.2;                 ///< fraction of a penetration removed per substep, [0, 1]
   double margin = 0.01;                    ///< gap below which a (vertebra, object) pair enters the solve, m, >= 0
   std::vector<double> arm_radius;          ///< the arm's radius per segment, m (> 0); empty: plant.chain.vertebra_radius

@@ -161,7 +161,9 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
     if (changed && ++switches > max_switches) return false;
     const double err = (w.dv_new - w.dv).cwiseAbs().maxCoeff();
     w.dv = w.dv_new;
-    if (!changed && err <= it.tolerance * vscale) {
+    // with contacts, the fixed point is as exact as the contact solve (world.contact.tolerance, contact_objects.hpp)
+    const double accept = std::max(it.tolerance * vscale, w.n_contacts > 0 ? m.geometry.contact.tolerance : 0.0);
+    if (!changed && err <= accept) {
       d.stats.mode_switches += switches;
       return true;
     }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 namespace tentacle::chain_internal {
@@ -93,14 +94,14 @@ void contact_solve(const ChainModel& m, ChainData& d, double h) {
       const double wnn = w.c_W(b, b);
       if (!(wnn > 0.0)) continue;  // the contact cannot move (every DOF under it stuck): nothing to push
       const double pn = std::max(0.0, w.c_P(b) - (w.c_u(b) - w.c_bias[c]) / wnn);
-      change = std::max(change, std::abs(pn - w.c_P(b)));
+      change = std::max(change, wnn * std::abs(pn - w.c_P(b)));
       apply(b, pn - w.c_P(b));
       const double bound = w.c_mu[c] * w.c_P(b);
       if (nr == 2) {
         const double wtt = w.c_W(b + 1, b + 1);
         double pt = wtt > 0.0 ? w.c_P(b + 1) - w.c_u(b + 1) / wtt : 0.0;
         pt = std::clamp(pt, -bound, bound);
-        change = std::max(change, std::abs(pt - w.c_P(b + 1)));
+        change = std::max(change, wtt * std::abs(pt - w.c_P(b + 1)));
         apply(b + 1, pt - w.c_P(b + 1));
       } else {
         const Eigen::Matrix2d wt = w.c_W.block<2, 2>(b + 1, b + 1);
@@ -108,7 +109,7 @@ void contact_solve(const ChainModel& m, ChainData& d, double h) {
         Eigen::Vector2d pt = wt.determinant() > 0.0 ? Eigen::Vector2d(p0 - wt.inverse() * ut) : Eigen::Vector2d::Zero();
         const double len = pt.norm();
         if (len > bound) pt *= len > 0.0 ? bound / len : 0.0;
-        change = std::max(change, (pt - p0).cwiseAbs().maxCoeff());
+        change = std::max(change, (wt * (pt - p0)).cwiseAbs().maxCoeff());
         apply(b + 1, pt(0) - p0(0));
         apply(b + 2, pt(1) - p0(1));
       }

@@ -49,6 +49,11 @@ struct ChainGeometry {
                                               ///< the vertebra holding its arc length, at that point of the
                                               ///< vertebra's axis (distributed: per vertebra, the resultant at
                                               ///< the centre of the loaded part); s in [0, l]
+  std::vector<ContactObject> objects;         ///< rigid world objects in unilateral Coulomb contact with the
+                                              ///< vertebrae (world frame; docs/contact.md); empty: no contact
+  ContactSettings contact;                    ///< the contact solver's settings
+  std::vector<double> arm_radius;             ///< contact radius of the arm per segment, m (size K, each > 0);
+                                              ///< empty: spec.vertebra_radius everywhere
 };
 
 /// Every problem of (spec, geometry), each "field = value: rule". Chain fields are named
