@@ -1,12 +1,13 @@
 # Grasp (issue 13): Problem B's coil (../paper/problem_b_coil.yaml, on the chain as ../chain/problem_b_coil.yaml) with the
 # cylinder present and simulated: a rigid drum, axis along world Y through (-0.1, 0, 0.2), radius 0.07 m, friction 0.5;
 # the arm's contact radius is 0.02 m, so the arm's axis can come within 0.09 m of the drum's axis. The straight arm
-# starts 1 cm clear of it; the controller coils the arm towards kappa_d(l) = (10, 0.2) rad/m (a free coil of radius
-# 0.1 m around (-0.1, 0, 0)), the drum stops it: where the arm lands (contact_drum_length, the vertebrae in
+# starts 1 cm clear of it; the open-loop tip couple tau_d = EI kappa_d(l) = (1.0, 0.02) N m of Problem B (its law
+# cannot be sampled on the chain) coils the arm towards kappa = (10, 0.2) rad/m (a free coil of radius 0.1 m around
+# (-0.1, 0, 0)), the drum stops it: where the arm lands (contact_drum_length, the vertebrae in
 # summary.json's contact block) and how hard it holds (contact_drum_force, per vertebra contact_drum_fn<v>, _ft<v>).
 # Contact: unilateral, Coulomb friction, velocity level (docs/contact.md).
 name: grasp_coil_cylinder
-description: "Grasp: Problem B's coil on the vertebra chain around a simulated drum: 3-D coiling, kappa_d(l) = (10, 0.2) rad/m, K1 = diag(25, 15), K2 = diag(8, 4)"
+description: "Grasp: Problem B's coil (open-loop tau_d = EI kappa_d(l)) on the vertebra chain around a simulated drum"
 seed: 1
 plant:
   kind: chain
@@ -36,18 +37,12 @@ sensors:
   angle_network: {enabled: false}
   tip_curvature: {length: 0.0}
 controller:
-  kind: theorem2
-  k1: [25.0, 15.0]
-  k2: [8.0, 4.0]
-  kappa_tip: [10.0, 0.2]
-  tau_desired: pde
-  timing: sampled          # the chain runs a digital controller: 10 kHz, zero-order hold
-  rate_hz: 10000
-  M: 10.0
+  kind: none               # Problem B's law cannot be sampled on the chain (tests/sim: ModelMismatch); open loop
 phases:
   - name: coil
     duration: 2.0
     locked: []
+    torque: {kind: constant, value: [1.0, 0.02]}   # tau_d = EI kappa_d(l) = (0.1 x 10, 0.1 x 0.2) N m, Problem B's
 output:
   sample_every: 1.0e-3
   snapshots: [0.0, 0.1, 0.2, 0.4, 0.8, 1.5, 2.0]

@@ -486,6 +486,9 @@ bool world_fields_ok(const ScenarioSpec& spec) {
 // The arm's start (the initial shape's backbone at the vertebra joints; a kMode start is taken as straight) against
 // every contact object: the base inside or touching an object, or the arm inside one, is an error; an arm that starts
 // touching (gap within 1 um) a warning.
+// A gap for a message: to the nanometre (the start checks' computed gaps carry rounding noise).
+std::string gap_text(double x) { return format_number(std::round(x * 1e9) / 1e9 + 0.0); }
+
 void check_world(Diagnostics& d, const Context& c) {
   const ScenarioSpec& sp = c.spec;
   const PlantSpec& p = sp.plant;
@@ -542,7 +545,7 @@ void check_world(Diagnostics& d, const Context& c) {
     const std::string at = "world.objects[" + std::to_string(i) + "]";
     const double base_gap = object_distance(o, pb) - radius[0];
     if (base_gap < 1e-6) {
-      d.add(at, format_number(base_gap), "overlaps the arm's base (gap of the clamp point " + format_number(base_gap) +
+      d.add(at, gap_text(base_gap), "overlaps the arm's base (gap of the clamp point " + gap_text(base_gap) +
                                              " m, the arm radius included): move the object or the base");
       continue;
     }
@@ -553,10 +556,10 @@ void check_world(Diagnostics& d, const Context& c) {
       if (gap < worst) worst = gap, at_vertebra = j;
     }
     if (worst < -1e-6)
-      d.add(at, format_number(worst), "the arm starts inside the object (vertebra " + std::to_string(at_vertebra) +
-                                          " penetrates by " + format_number(-worst) + " m): move the object or plant.initial");
+      d.add(at, gap_text(worst), "the arm starts inside the object (vertebra " + std::to_string(at_vertebra) +
+                                          " penetrates by " + gap_text(-worst) + " m): move the object or plant.initial");
     else if (worst < 1e-6)
-      d.add_warning(at, format_number(worst), "the arm starts in contact with the object (vertebra " +
+      d.add_warning(at, gap_text(worst), "the arm starts in contact with the object (vertebra " +
                                                   std::to_string(at_vertebra) + ")");
   }
 }

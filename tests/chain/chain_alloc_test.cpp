@@ -52,3 +52,58 @@ TEST(ChainAllocation, RunsAreBitIdentical) {
   const Eigen::VectorXd a = busy_run(3, &n), b = busy_run(3, &n);
   EXPECT_TRUE((a.array() == b.array()).all());
 }
+
+namespace {
+
+// Contact (docs/contact.md): a 3-D chain with tendons, a lock switching, a tip couple that coils it against a
+// drum (cylinder) above a floor (plane) with friction, under gravity.
+Eigen::VectorXd contact_run(long* allocations, int* touched) {
+  ChainGeometry g;
+  g.dimension = 3;
+  ContactObject drum;
+  drum.kind = ContactObject::Kind::kCylinder;
+  drum.point = Eigen::Vector3d(-0.12, 0, 0.3);
+  drum.direction = Eigen::Vector3d::UnitY();
+  drum.radius = 0.06;
+  drum.friction = 0.5;
+  ContactObject floor;
+  floor.point = Eigen::Vector3d(0, 0, -0.05);
+  floor.friction = 0.3;
+  ContactObject ball;
+  ball.kind = ContactObject::Kind::kSphere;
+  ball.point = Eigen::Vector3d(0.0, 0.15, 0.7);
+  ball.radius = 0.08;
+  ball.friction = 0.2;
+  g.objects = {drum, floor, ball};
+  g.arm_radius = {0.02, 0.02};
+  ChainSpec s;
+  s.joint_springs = ChainJointSprings::kGiven;
+  s.joint_stiffness = s.EI / (1.0 / s.links);
+  const ChainModel m = compile_chain(s, g);
+  ChainData d = make_chain_data(m);
+  ChainInput u = make_chain_input(m);
+  tentacle::testing::AllocWindow window;
+  *touched = 0;
+  for (int i = 0; i < 1500; ++i) {
+    u.torque = {i < 900 ? 2.5 : -0.5, 0.4};
+    u.pressure = {i > 600 && i < 1100 ? m.spec.pneumatic.max_pressure : 0.0, 0.0};
+    EXPECT_EQ(chain_step(m, d, 2e-3, u), ChainStatus::kOk) << "step " << i;
+    *touched += d.stats.contacts;
+  }
+  *allocations = window.count();
+  return d.q;
+}
+
+}  // namespace
+
+TEST(ChainAllocation, ContactStepAllocatesNothingAndIsDeterministic) {
+  long n = -1;
+  int touched = 0, touched2 = 0;
+  const Eigen::VectorXd a = contact_run(&n, &touched);
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(touched, 100);  // the run does press on the objects
+  long n2 = -1;
+  const Eigen::VectorXd b = contact_run(&n2, &touched2);
+  EXPECT_EQ(touched, touched2);
+  EXPECT_EQ(a, b);  // bit-identical
+}

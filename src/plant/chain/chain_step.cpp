@@ -161,8 +161,12 @@ bool try_substep(const ChainModel& m, ChainData& d, double h, const ChainInput& 
     if (changed && ++switches > max_switches) return false;
     const double err = (w.dv_new - w.dv).cwiseAbs().maxCoeff();
     w.dv = w.dv_new;
-    // with contacts, the fixed point is as exact as the contact solve (world.contact.tolerance, contact_objects.hpp)
-    const double accept = std::max(it.tolerance * vscale, w.n_contacts > 0 ? m.geometry.contact.tolerance : 0.0);
+    // with contacts, the fixed point is as exact as the contact solve (world.contact.tolerance, contact_objects.hpp):
+    // once the solve converged, the update its last impulse change made is within the solve's own accuracy
+    // (small: at most 100 tolerances; a large update means the impulses are still moving)
+    const double ctol = m.geometry.contact.tolerance;
+    const bool settled = w.n_contacts > 0 && !w.pgs_capped && w.contact_dv <= 100.0 * ctol;
+    const double accept = it.tolerance * vscale + (settled ? ctol + w.contact_dv : 0.0);
     if (!changed && err <= accept) {
       d.stats.mode_switches += switches;
       return true;

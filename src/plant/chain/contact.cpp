@@ -117,6 +117,7 @@ void contact_solve(const ChainModel& m, ChainData& d, double h) {
     converged = change <= cs.tolerance;
   }
   w.pgs_capped = !converged;
+  w.v_th = w.x;  // scratch (recomputed by the next iteration): the accelerations before the correction
   for (int r = 0; r < rows; ++r) {
     const double dp = w.c_P(r) - w.c_applied(r);
     if (dp == 0.0) continue;
@@ -124,6 +125,7 @@ void contact_solve(const ChainModel& m, ChainData& d, double h) {
     w.lambda.noalias() += (dp / h) * w.c_LZ.col(r);
     w.c_applied(r) = w.c_P(r);
   }
+  w.contact_dv = h * (w.x - w.v_th).cwiseAbs().maxCoeff();
 }
 
 void contact_accept(const ChainModel& m, ChainData& d, double h) {

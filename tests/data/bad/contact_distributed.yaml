@@ -1,3 +1,4 @@
+# expect: world.objects[0].contact = true: the distributed plant has no contact yet (docs/contact.md): use plant.kind = chain, or contact: false to draw the object only
 plant: {kind: distributed}
 world:
   objects:

@@ -115,6 +115,7 @@ struct ChainData {
     int n_contacts = 0;                   ///< candidates of this substep
     bool delassus_ready = false;          ///< W, Z, LZ computed for this substep
     bool pgs_capped = false;              ///< the last solve stopped at the sweep cap
+    double contact_dv = 0.0;              ///< largest joint-rate change of the last solve's impulse update, rad/s
     std::vector<int> c_pair;              ///< pair index i * n_objects + o of each candidate
     std::vector<int> c_body;              ///< DOF frame of the vertebra body of each candidate
     std::vector<double> c_mu, c_bias, c_gap;   ///< friction, normal velocity target, gap per candidate
