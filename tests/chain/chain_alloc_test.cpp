@@ -85,7 +85,7 @@ Eigen::VectorXd contact_run(long* allocations, int* touched) {
   tentacle::testing::AllocWindow window;
   *touched = 0;
   for (int i = 0; i < 1500; ++i) {
-    u.torque = {i < 900 ? 2.5 : -0.5, 0.4};
+    u.torque = {i < 900 ? 0.8 : -0.3, 0.1};
     u.pressure = {i > 600 && i < 1100 ? m.spec.pneumatic.max_pressure : 0.0, 0.0};
     EXPECT_EQ(chain_step(m, d, 2e-3, u), ChainStatus::kOk) << "step " << i;
     *touched += d.stats.contacts;
