@@ -4,7 +4,8 @@
 // The arm lies along world +X (base turned about Y), gravity presses it onto a plane at z = -0.02 m; the first
 // segment's arm radius decides how many vertebrae are within the contact margin (0.005 m: the proximal 14 are 1.5 cm
 // clear, only the distal 10 are in contact; 0.02 m: all 24). The contact count per step is reported as a counter.
-// A tip couple alternating every 0.5 s keeps the arm sliding on the table (friction mu = 0.3).
+// A tip couple alternating every 0.5 s keeps the arm sliding on the table (friction mu = 0.3). The third argument
+// loosens world.contact.tolerance from 1e-8 to 1e-6 m/s.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -17,7 +18,7 @@ using namespace tentacle;
 
 namespace {
 
-ChainModel contact_model(int dim, int contacts) {
+ChainModel contact_model(int dim, int contacts, double tolerance) {
   ChainSpec s;
   s.links = 24;
   s.gap = 0.36 / 24;
@@ -33,13 +34,15 @@ ChainModel contact_model(int dim, int contacts) {
     table.friction = 0.3;
     g.objects.push_back(table);
     g.arm_radius = {contacts == 24 ? 0.02 : 0.005, 0.02};
+    g.contact.tolerance = tolerance;
   }
   return compile_chain(s, g);
 }
 
 void BM_ChainContactStep(benchmark::State& state) {
   const int dim = static_cast<int>(state.range(0)), wanted = static_cast<int>(state.range(1));
-  const ChainModel m = contact_model(dim, wanted);
+  const double tolerance = state.range(2) == 0 ? ContactSettings{}.tolerance : 1e-6;
+  const ChainModel m = contact_model(dim, wanted, tolerance);
   ChainData d = make_chain_data(m);
   ChainInput u = make_chain_input(m);
   u.torque = {0.05, 0.02};
@@ -60,5 +63,6 @@ void BM_ChainContactStep(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_ChainContactStep)->ArgsProduct({{2, 3}, {0, 10, 24}});
+// third argument: 0 the default world.contact.tolerance (1e-8 m/s), 1 a looser 1e-6 m/s
+BENCHMARK(BM_ChainContactStep)->ArgsProduct({{2, 3}, {0, 10, 24}, {0, 1}});
 BENCHMARK_MAIN();
