@@ -18,11 +18,6 @@ constexpr double kPi = std::numbers::pi;
 // theta of a tangent in the (2.2) chart, unwrapped to within pi of ref.
 double unwrap(double raw, double ref) { return ref + std::remainder(raw - ref, 2.0 * kPi); }
 
-double base_theta(const ChainModel& m) {
-  const Eigen::Vector3d t = m.geometry.base_rotation.col(2);
-  return std::hypot(t.x(), t.z()) < 1e-12 ? kPi / 2 : std::atan2(t.z(), t.x());
-}
-
 void check_size(const char* what, Eigen::Index got, int expected) {
   if (got != expected)
     throw std::invalid_argument(std::string(what) + ": expected size " + std::to_string(expected) + ", got " + std::to_string(got));
@@ -45,7 +40,9 @@ void update_outputs(const ChainModel& m, ChainData& d, bool unwrap_in_time) {
   const int n = m.dofs_per_joint;
   d.stats.singular = false;
   d.stats.face_contact = 0;
-  double theta_prev = base_theta(m), theta_sum = theta_prev, rate_sum = 0.0;
+  // Angles in the base frame (docs/loads.md#frames: every angle output, as on the distributed plant, and what the
+  // sensors and the design model read); positions in the world frame. A 2-D chain moves in the base XZ plane.
+  double theta_prev = kPi / 2, theta_sum = theta_prev, rate_sum = 0.0;
   for (int i = 0; i < m.n_links; ++i) {
     const int k = i * n + n - 1;  // the vertebra's body frame
     VertebraSample& vs = d.vertebrae[i];
@@ -63,8 +60,8 @@ void update_outputs(const ChainModel& m, ChainData& d, bool unwrap_in_time) {
       vs.q_dot = 0.0;
       continue;
     }
-    const Eigen::Vector3d t = rb * w.R[k].col(2);
-    const Eigen::Vector3d td = (rb * w.omega[k]).cross(t);
+    const Eigen::Vector3d t = w.R[k].col(2);  // base coordinates
+    const Eigen::Vector3d td = w.omega[k].cross(t);
     const double sq = std::hypot(t.x(), t.z());
     vs.q = std::acos(std::clamp(t.y(), -1.0, 1.0));
     if (sq < 1e-9) {
@@ -161,15 +158,15 @@ Eigen::VectorXd chain_configuration_from_angles(const ChainModel& m, const std::
   if (m.dimension == 3) check_size("chain_configuration_from_angles q", static_cast<Eigen::Index>(q.size()), m.n_links);
   Eigen::VectorXd out = Eigen::VectorXd::Zero(m.n_dof);
   if (m.dimension == 2) {
-    double prev = base_theta(m);
+    double prev = kPi / 2;  // the base frame's rest angle (angles in the base frame, as update_outputs writes them)
     for (int i = 0; i < m.n_links; ++i) out(i) = theta[i] - prev, prev = theta[i];
     return out;
   }
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();  // base_R_vertebra
   const int n = m.dofs_per_joint;
   for (int i = 0; i < m.n_links; ++i) {
-    const Eigen::Vector3d t_world(std::cos(theta[i]) * std::sin(q[i]), std::cos(q[i]), std::sin(theta[i]) * std::sin(q[i]));
-    const Eigen::Vector3d t = r.transpose() * (m.geometry.base_rotation.transpose() * t_world);
+    const Eigen::Vector3d t_base(std::cos(theta[i]) * std::sin(q[i]), std::cos(q[i]), std::sin(theta[i]) * std::sin(q[i]));
+    const Eigen::Vector3d t = r.transpose() * t_base;
     // R_-y(a) R_x(b) z = (-cos b sin a, -sin b, cos b cos a)
     const double b = -std::asin(std::clamp(t.y(), -1.0, 1.0)), a = std::atan2(-t.x(), t.z());
     out(i * n) = a;

@@ -5,7 +5,8 @@
 ///
 /// Outputs are refreshed at the end of every chain_step (and by chain_set_state):
 /// - `vertebrae[i]`: arc-length span [s_start, s_end] and the absolute angles of vertebra i in the
-///   paper's (2.2) convention, t = (cos th sin q, cos q, sin th sin q) in world coordinates, with
+///   paper's (2.2) convention, t = (cos th sin q, cos q, sin th sin q) in base coordinates (the base frame of
+///   ChainGeometry::base_rotation, as the distributed plant's angles: docs/loads.md#frames), with
 ///   their rates. Rest along +Z is theta = q = pi/2. 2-D: q = pi/2, q_dot = 0. theta is continuous
 ///   (unwrapped): along the chain from the base, and in time from the previous step.
 /// - `joint_positions[j]`, j = 0..N: world position of joint j (j = 0 the base, j = N the tip), i.e.

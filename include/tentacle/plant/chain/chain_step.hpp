@@ -58,7 +58,7 @@ double motor_torque_of_current(const ChainModel& model, double current) noexcept
 void chain_set_state(const ChainModel& model, ChainData& data, const Eigen::VectorXd& q,
                      const Eigen::VectorXd& v);
 
-/// Joint angles that give vertebra i the absolute angles (theta[i], q[i]) of (2.2) (world frame,
+/// Joint angles that give vertebra i the absolute angles (theta[i], q[i]) of (2.2) (base frame,
 /// sizes n_links; 2-D reads theta only, q may be empty). Twist angles are 0.
 Eigen::VectorXd chain_configuration_from_angles(const ChainModel& model, const std::vector<double>& theta,
                                                 const std::vector<double>& q);
