@@ -73,8 +73,22 @@ std::string run_meta_json(const ScenarioSpec& spec, const RunFacts& facts) {
     }
   }
   m["films"] = films;
+  json objects = json::array();
+  for (std::size_t i = 0; i < spec.world.objects.size(); ++i) {
+    const WorldObjectSpec& o = spec.world.objects[i];
+    const char* kind = o.kind == WorldObjectSpec::Kind::kPlane    ? "plane"
+                       : o.kind == WorldObjectSpec::Kind::kSphere ? "sphere"
+                                                                  : "cylinder";
+    // the name of its output columns (contact_<name>_force, ...; src/sim/monitor.cpp): object<i> when unnamed
+    objects.push_back({{"kind", kind}, {"name", o.name.empty() ? "object" + std::to_string(i) : o.name},
+                       {"point", o.point}, {"normal", o.normal}, {"axis", o.axis}, {"radius", o.radius},
+                       {"length", o.length}, {"contact", o.contact}, {"friction", o.friction}});
+  }
   m["world"] = {{"cylinder", spec.world.cylinder.radius > 0.0 ? json{{"radius", spec.world.cylinder.radius}}
-                                                               : json(nullptr)}};
+                                                               : json(nullptr)},
+                {"objects", objects},
+                {"arm_radius", spec.world.contact.arm_radius}};
+  m["base_pose"] = {{"position", p.base_pose.position}, {"rotation", p.base_pose.rotation}};
   m["tendons"] = chain && p.chain.actuator != ChainActuator::kTipCouple;
   m["pressures"] = chain;
   m["target"] = spec.phases.empty() ? json(nullptr) : target_json(spec.phases.front().controller);

@@ -2,21 +2,43 @@
 // place every frame), or the chain's vertebrae (an InstancedMesh), segment colours, locked segments greyed,
 // the angle sensors' weight spans and the films as translucent bands, the tip sphere, the tip path.
 // The frame of a point comes from its angles (include/tentacle/kinematics/backbone.hpp):
-//   t = (cos th sin q, cos q, sin th sin q), e_th = (-sin th, 0, cos th), e_q = (cos th cos q, -sin q, sin th cos q).
+//   t = (cos th sin q, cos q, sin th sin q), e_th = (-sin th, 0, cos th), e_q = (cos th cos q, -sin q, sin th cos q),
+// in the base frame; R (meta.base_pose.rotation) turns them into the world frame of the positions.
 import * as THREE from 'three';
 import { sampleShape as sampleAt } from './data.js';
 
 const RADIAL = 12;
+
+// world_R_base of meta.base_pose (a rotation vector, rad) as a row-major 3x3 array (identity without one)
+export function baseRotation(meta) {
+  const r = (meta && meta.base_pose && meta.base_pose.rotation) || [0, 0, 0];
+  const a = Math.hypot(r[0], r[1], r[2]);
+  if (!(a > 0)) return [1, 0, 0, 0, 1, 0, 0, 0, 1];
+  const m = new THREE.Matrix4().makeRotationAxis(new THREE.Vector3(r[0] / a, r[1] / a, r[2] / a), a).elements;
+  return [m[0], m[4], m[8], m[1], m[5], m[9], m[2], m[6], m[10]];
+}
+
+// R v, in place on a THREE.Vector3
+export function rotate(R, v) {
+  return v.set(R[0] * v.x + R[1] * v.y + R[2] * v.z, R[3] * v.x + R[4] * v.y + R[5] * v.z, R[6] * v.x + R[7] * v.y + R[8] * v.z);
+}
+
+// the contact radius per backbone point: world.arm_radius[segment] when given (docs/contact.md), else `fallback`
+export function pointRadii(meta, segIndex, fallback) {
+  const ar = meta.world && Array.isArray(meta.world.arm_radius) && meta.world.arm_radius.length ? meta.world.arm_radius : null;
+  return Float32Array.from(segIndex, k => (ar && ar[k] > 0 ? ar[k] : fallback));
+}
 
 function segmentOf(segments, s) {
   for (let k = 0; k < segments.length; ++k) if (s <= segments[k] + 1e-9) return k;
   return segments.length - 1;
 }
 
-// a tube over the points [i0, i1] of the backbone, updated in place
+// a tube over the points [i0, i1] of the backbone, updated in place; radius: a number or one per point; R the
+// base rotation (baseRotation)
 class Tube {
-  constructor(i0, i1, radius, material, colors) {
-    this.i0 = i0; this.i1 = i1; this.radius = radius;
+  constructor(i0, i1, radius, material, colors, R) {
+    this.i0 = i0; this.i1 = i1; this.radius = radius; this.R = R || [1, 0, 0, 0, 1, 0, 0, 0, 1];
     const n = i1 - i0 + 1;
     const g = new THREE.BufferGeometry();
     this.pos = new Float32Array(n * RADIAL * 3);
@@ -39,13 +61,17 @@ class Tube {
     this.mesh.frustumCulled = false;
   }
   update(P3, A2) {
-    const { pos, nrm, radius } = this;
+    const { pos, nrm, R } = this;
+    const each = typeof this.radius !== 'number';
     let v = 0;
     for (let i = this.i0; i <= this.i1; ++i) {
+      const radius = each ? this.radius[i] : this.radius;
       const th = A2[2 * i], q = A2[2 * i + 1];
       const ct = Math.cos(th), st = Math.sin(th), cq = Math.cos(q), sq = Math.sin(q);
-      const ax = -st, ay = 0, az = ct;                 // e_theta
-      const bx = ct * cq, by = -sq, bz = st * cq;      // e_q
+      const ax0 = -st, az0 = ct;                       // e_theta (base frame; its y is 0)
+      const bx0 = ct * cq, by0 = -sq, bz0 = st * cq;   // e_q
+      const ax = R[0] * ax0 + R[2] * az0, ay = R[3] * ax0 + R[5] * az0, az = R[6] * ax0 + R[8] * az0;
+      const bx = R[0] * bx0 + R[1] * by0 + R[2] * bz0, by = R[3] * bx0 + R[4] * by0 + R[5] * bz0, bz = R[6] * bx0 + R[7] * by0 + R[8] * bz0;
       const px = P3[3 * i], py = P3[3 * i + 1], pz = P3[3 * i + 2];
       for (let j = 0; j < RADIAL; ++j) {
         const phi = (2 * Math.PI * j) / RADIAL, c = Math.cos(phi), s = Math.sin(phi);
@@ -70,12 +96,19 @@ export class ArmView {
     this.pos = new Float32Array(run.P * 3);
     this.ang = new Float32Array(run.P * 2);
     this.length = meta.length || 1;
-    this.radius = meta.radius || this.length / 60;
     this.segments = meta.segments && meta.segments.length ? meta.segments : [this.length];
     this.chain = meta.plant === 'chain';
+    this.R = baseRotation(meta);
     this.s = new Float32Array(run.P);
     for (let i = 0; i < run.P; ++i) this.s[i] = run.P > 1 ? (this.length * i) / (run.P - 1) : 0;
     this.segIndex = Array.from(this.s, s => segmentOf(this.segments, s));
+    // the drawn radius per point: the contact model's arm radius where the run gives one, so what is seen
+    // touching an object is what the simulation touches; else meta.radius (chain: vertebra radius; length / 60)
+    const r0 = meta.radius || this.length / 60;
+    // a vertebra's segment is its midpoint's (compile.cpp: segment_of)
+    const mid = Array.from(this.s, (s, i) => segmentOf(this.segments, i + 1 < run.P ? (s + this.s[i + 1]) / 2 : s));
+    this.radii = pointRadii(meta, this.chain ? mid : this.segIndex, r0);
+    this.radius = this.radii.length ? Math.max(...this.radii) : r0;
     this.phase = -1;
     this._build(flags);
   }
@@ -92,8 +125,8 @@ export class ArmView {
     if (this.chain && P > 1) {
       const nv = P - 1;
       const d = this.length / nv;
-      const geo = new THREE.CylinderGeometry(this.radius, this.radius, d * 0.8, 16);
-      geo.rotateX(Math.PI / 2); // along +Z, then oriented per vertebra
+      const geo = new THREE.CylinderGeometry(1, 1, d * 0.8, 16);
+      geo.rotateX(Math.PI / 2); // along +Z, then oriented per vertebra, scaled to its radius in x, y
       this.vertebrae = new THREE.InstancedMesh(geo, new THREE.MeshLambertMaterial(), nv);
       this.vertebrae.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
       this.vertebrae.frustumCulled = false;
@@ -102,9 +135,9 @@ export class ArmView {
       this._m = new THREE.Matrix4(); this._q = new THREE.Quaternion(); this._v = new THREE.Vector3();
       this._sc = new THREE.Vector3(1, 1, 1); this._z = new THREE.Vector3(0, 0, 1); this._t = new THREE.Vector3();
       // a thin backbone inside
-      this.tube = new Tube(0, P - 1, this.radius * 0.25, new THREE.MeshLambertMaterial({ color: 0x888888 }), false);
+      this.tube = new Tube(0, P - 1, Math.min(...this.radii) * 0.25, new THREE.MeshLambertMaterial({ color: 0x888888 }), false, this.R);
     } else if (P > 1) {
-      this.tube = new Tube(0, P - 1, this.radius, new THREE.MeshLambertMaterial({ vertexColors: true }), true);
+      this.tube = new Tube(0, P - 1, this.radii, new THREE.MeshLambertMaterial({ vertexColors: true }), true, this.R);
     }
     if (this.tube) this.group.add(this.tube.mesh);
     // angle sensors: weight spans [xi - w/2, xi + w/2] as translucent bands
@@ -171,7 +204,7 @@ export class ArmView {
     for (let i = 0; i < P; ++i) if (this.s[i] >= s0 - 1e-9 && this.s[i] <= s1 + 1e-9) { if (i0 < 0) i0 = i; i1 = i; }
     if (i0 < 0) return;
     if (i1 === i0) { if (i1 + 1 < P) i1 += 1; else if (i0 > 0) i0 -= 1; else return; }
-    const t = new Tube(i0, i1, radius, mat, false);
+    const t = new Tube(i0, i1, radius, mat, false, this.R);
     t.mesh.renderOrder = 5;
     this.bands.push(t);
     this.group.add(t.mesh);
@@ -228,7 +261,7 @@ export class ArmView {
       for (let i = ia + 1; i < P; ++i) { // midpoint rule on the desired angles
         const ds = this.s[i] - this.s[i - 1];
         const [th, q] = desired((this.s[i] + this.s[i - 1]) / 2);
-        r = r.clone().add(new THREE.Vector3(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q)).multiplyScalar(ds));
+        r = r.clone().add(rotate(this.R, new THREE.Vector3(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q))).multiplyScalar(ds));
         pts.push(r);
       }
       const geo = new THREE.TubeGeometry(new THREE.CatmullRomCurve3(pts), Math.max(16, P), this.radius * 1.8, 10, false);
@@ -279,8 +312,9 @@ export class ArmView {
     if (this.vertebrae) {
       for (let j = 0; j < P - 1; ++j) {
         const th = ang[2 * j], q = ang[2 * j + 1];
-        this._t.set(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q));
+        rotate(this.R, this._t.set(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q)));
         this._q.setFromUnitVectors(this._z, this._t);
+        this._sc.set(this.radii[j], this.radii[j], 1);
         this._v.set((pos[3 * j] + pos[3 * j + 3]) / 2, (pos[3 * j + 1] + pos[3 * j + 4]) / 2, (pos[3 * j + 2] + pos[3 * j + 5]) / 2);
         this._m.compose(this._v, this._q, this._sc);
         this.vertebrae.setMatrixAt(j, this._m);
@@ -288,12 +322,13 @@ export class ArmView {
       this.vertebrae.instanceMatrix.needsUpdate = true;
     }
     for (const td of this.tendons) {
-      const off = td.side * this.radius * 1.15;
+      const R = this.R;
       for (let i = 0; i < P; ++i) {
-        const th = ang[2 * i];
-        td.buf[3 * i] = pos[3 * i] - off * Math.sin(th);
-        td.buf[3 * i + 1] = pos[3 * i + 1];
-        td.buf[3 * i + 2] = pos[3 * i + 2] + off * Math.cos(th);
+        const off = td.side * this.radii[i] * 1.15;
+        const ex = -Math.sin(ang[2 * i]), ez = Math.cos(ang[2 * i]); // e_theta's x, z in the base frame
+        td.buf[3 * i] = pos[3 * i] + off * (R[0] * ex + R[2] * ez);
+        td.buf[3 * i + 1] = pos[3 * i + 1] + off * (R[3] * ex + R[5] * ez);
+        td.buf[3 * i + 2] = pos[3 * i + 2] + off * (R[6] * ex + R[8] * ez);
       }
       td.geo.attributes.position.needsUpdate = true;
     }
@@ -311,6 +346,22 @@ export class ArmView {
     this.pathCount += 1;
     this.pathGeo.attributes.position.needsUpdate = true;
     this.pathGeo.setDrawRange(0, this.pathCount);
+  }
+
+  // the largest angle (rad) between a drawn vertebra's axis and the run's own points (p_{j+1} - p_j): 0 when the
+  // vertebrae are drawn in the frame of the positions (a test hook: the base pose)
+  vertebraMisalign() {
+    if (!this.vertebrae) return null;
+    let worst = 0;
+    const m = new THREE.Matrix4(), q = new THREE.Quaternion(), p = new THREE.Vector3(), sc = new THREE.Vector3();
+    const a = new THREE.Vector3(), d = new THREE.Vector3();
+    for (let j = 0; j + 1 < this.P; ++j) {
+      this.vertebrae.getMatrixAt(j, m); m.decompose(p, q, sc);
+      a.set(0, 0, 1).applyQuaternion(q);
+      d.set(this.pos[3 * j + 3] - this.pos[3 * j], this.pos[3 * j + 4] - this.pos[3 * j + 1], this.pos[3 * j + 5] - this.pos[3 * j + 2]).normalize();
+      worst = Math.max(worst, a.angleTo(d));
+    }
+    return worst;
   }
 
   bounds(box) {

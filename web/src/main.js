@@ -5,7 +5,8 @@ import GUI from 'lil-gui';
 import 'uplot/dist/uPlot.min.css';
 import './viewer.css';
 import { Scene } from './scene.js';
-import { ArmView } from './arm.js';
+import { ArmView, baseRotation, rotate } from './arm.js';
+import { WorldView, ContactView } from './world.js';
 import { Plots } from './plots.js';
 import { decodeTVF1 } from './tvf1.js';
 import { LiveControls } from './live_controls.js';
@@ -19,6 +20,7 @@ const hooks = {
   setTime: t => app && app.setTime(t), play: () => app && app.play(), pause: () => app && app.pause(),
   tipScreen: () => (app ? app.tipScreen() : null), camera: () => (app ? app.cameraInfo() : null),
   preset: (k, current) => app && app.preset(k, current),
+  world: () => (app ? app.worldInfo() : null),
 };
 window.tentacle = hooks;
 let app = null;
@@ -33,7 +35,7 @@ class App {
     this.speed = 1;
     this.dirty = true;
     this.lastWall = null;
-    this.flags = { sensors: true, tipPath: true, target: true, cylinder: true, axes: true, grid: true, vertebrae: true, tendons: true, plots: true };
+    this.flags = { sensors: true, tipPath: true, target: true, cylinder: true, world: true, contacts: true, axes: true, grid: true, vertebrae: true, tendons: true, plots: true };
     // ?aa=0: no multisampling (faster on software WebGL)
     this.scene = new Scene($('scene'), new URLSearchParams(location.search).get('aa') !== '0');
     this.scene.controls.addEventListener('change', () => { this.dirty = true; });
@@ -90,6 +92,7 @@ class App {
     }
     this.scene.setBounds(box, length);
     this.buildCylinder();
+    this.buildWorld(box, length);
     this.scene.resize();
     const first = this.runs[0];
     const dim = first ? first.meta.dimension : this.liveMeta && this.liveMeta.dimension;
@@ -102,10 +105,10 @@ class App {
     if (!cyl || !(cyl.radius > 0) || run.F === 0) return;
     const r = cyl.radius, P = run.P;
     // the axis of the target coil (python/tentacle/plot/arm.py): leaves the base along t(0), bends to the normal
-    const th = run.angles[0], q = run.angles[1];
-    const t0 = new THREE.Vector3(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q));
-    const dth = new THREE.Vector3(-Math.sin(th) * Math.sin(q), 0, Math.cos(th) * Math.sin(q));
-    const dq = new THREE.Vector3(Math.cos(th) * Math.cos(q), -Math.sin(q), Math.sin(th) * Math.cos(q));
+    const th = run.angles[0], q = run.angles[1], R = baseRotation(run.meta); // angles: base frame
+    const t0 = rotate(R, new THREE.Vector3(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q)));
+    const dth = rotate(R, new THREE.Vector3(-Math.sin(th) * Math.sin(q), 0, Math.cos(th) * Math.sin(q)));
+    const dq = rotate(R, new THREE.Vector3(Math.cos(th) * Math.cos(q), -Math.sin(q), Math.sin(th) * Math.cos(q)));
     let k = null;
     for (const ph of [...(run.meta.phases || [])].reverse()) if (ph.controller === 'theorem2') {
       k = ph.target_kappa || (ph.target && ph.target.kappa_tip) || null;
@@ -129,6 +132,35 @@ class App {
       const a = p.dot(axis); a0 = Math.min(a0, a); a1 = Math.max(a1, a);
     }
     this.scene.setCylinder(centre, axis, r, a0 - r, a1 + r);
+  }
+
+  // the first run's world objects (meta.world.objects) and its contact forces (world.js)
+  buildWorld(box, length) {
+    if (this.world) this.scene.scene.remove(this.world.group);
+    if (this.contacts) this.scene.scene.remove(this.contacts.group);
+    this.world = null; this.contacts = null;
+    const run = this.runs[0];
+    const meta = run ? run.meta : this.liveMeta;
+    if (!meta) return;
+    this.world = new WorldView(meta, box, length);
+    this.scene.scene.add(this.world.group);
+    const v = this.views[0];
+    if (run && v && !run.live) {
+      this.contacts = new ContactView(run, v.radii);
+      this.scene.scene.add(this.contacts.group);
+    }
+    if (this.applyFlags) this.applyFlags();
+  }
+
+  worldInfo() {
+    const v = this.views[0];
+    return {
+      objects: this.world ? this.world.objects.map(o => ({ kind: o.spec.kind, name: o.spec.name, contact: o.contact, visible: o.mesh.visible && this.world.group.visible })) : [],
+      arrows: this.contacts ? this.contacts.visibleArrows : 0,
+      contact: this.contacts ? this.contacts.values(this.time) : [],
+      vertebraMisalign: v ? v.vertebraMisalign() : null,
+      radii: v ? Array.from(v.radii) : [],
+    };
   }
 
   buildTimeline() {
@@ -170,12 +202,14 @@ class App {
     const apply = () => {
       for (const v of this.views) v.setFlags(f);
       if (this.scene.cylinder) this.scene.cylinder.visible = f.cylinder;
+      if (this.world) this.world.group.visible = f.world;
+      if (this.contacts) this.contacts.group.visible = f.contacts;
       this.scene.axes.visible = f.axes;
       if (this.scene.grid) this.scene.grid.visible = f.grid;
       $('plots').style.display = f.plots ? '' : 'none';
       this.dirty = true;
     };
-    for (const [k, label] of [['sensors', 'sensor spans, films'], ['tipPath', 'tip path'], ['target', 'target ghost'], ['cylinder', 'world cylinder'],
+    for (const [k, label] of [['sensors', 'sensor spans, films'], ['tipPath', 'tip path'], ['target', 'target ghost'], ['cylinder', 'world cylinder'], ['world', 'world objects'], ['contacts', 'contact forces'],
       ['axes', 'base frame'], ['grid', 'grid'], ['vertebrae', 'vertebrae'], ['tendons', 'tendons'], ['plots', 'plots']]) gui.add(f, k).name(label).onChange(apply);
     this.applyFlags = apply;
     apply();
@@ -260,6 +294,7 @@ class App {
       v.setPhase(phaseAt(v.run.meta, this.time));
       v.updateShape();
     }
+    if (this.contacts && this.views[0]) this.contacts.update(this.time, this.views[0].pos);
   }
 
   hud() {
@@ -287,6 +322,8 @@ class App {
       for (let k = 0; run.column.has(`pressure${k}`); ++k) p.push(seriesValue(run, `pressure${k}`, this.time));
       if (p.length) lines.push(`p      [${p.map(v => (Number.isFinite(v) ? (v / 1000).toFixed(1) : '-')).join(', ')}] kPa`);
     }
+    if (this.contacts) for (const c of this.contacts.values(this.time)) // the grasp force per contact object
+      lines.push(`${c.name}  F = ${Number.isFinite(c.force) ? c.force.toFixed(3) : '-'} N, contact ${Number.isFinite(c.length) ? c.length.toFixed(3) : '-'} m`);
     $('hud').textContent = lines.join('\n');
     $('tlabel').textContent = `${this.time.toFixed(3)} s`;
     $('slider').value = this.tEnd > 0 ? Math.round((1000 * this.time) / this.tEnd) : 0;

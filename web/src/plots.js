@@ -1,6 +1,6 @@
 // Plots of the runs' series (uPlot), one per column, every run a line of its colour, with a cursor line at
-// the viewer's time. Default columns: the weighted-state error, the torque, the tip curvature, V, eta; the
-// selector adds any other column of meta.series.
+// the viewer's time. Default columns: the weighted-state error, the torque, the tip curvature, V, eta, each contact
+// object's grasp force; the selector adds any other column of meta.series.
 import uPlot from 'uplot';
 
 export const DEFAULT_COLUMNS = ['wsv_err_theta', 'tau_theta', 'kappa_tip_theta', 'V', 'eta_theta'];
@@ -65,7 +65,9 @@ export class Plots {
     const have = new Set();
     for (const r of runs) for (const n of r.meta.series || []) have.add(n);
     this.columns = [...have];
-    for (const n of DEFAULT_COLUMNS) if (have.has(n)) this.plots.push(new Plot(area, n, runs, colours, this.width()));
+    // and the grasp force of every contact object (contact_<o>_force, docs/contact.md)
+    const defaults = [...DEFAULT_COLUMNS, ...this.columns.filter(n => /^contact_.+_force$/.test(n))];
+    for (const n of defaults) if (have.has(n)) this.plots.push(new Plot(area, n, runs, colours, this.width()));
     select.innerHTML = '';
     const none = document.createElement('option'); none.value = ''; none.textContent = '(none)'; select.appendChild(none);
     for (const n of this.columns) {

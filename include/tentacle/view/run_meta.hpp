@@ -7,7 +7,10 @@
 ///    chain's vertebra radius, else length / 60), "segments": [s_1..s_K], "phases": [{"name", "t_start", "t_end",
 ///    "locked": [1-based segment indices], "controller": "none"|"theorem1"|..., "target": {...}}], "t_end",
 ///    "status", "message", "sensors": {"positions": [..] (angle network, [] when disabled), "width", "tip_length"},
-///    "films": [{"segment": k (1-based), "s0", "s1"}] (chain), "world": {"cylinder": {"radius"}|null},
+///    "films": [{"segment": k (1-based), "s0", "s1"}] (chain), "world": {"cylinder": {"radius"}|null,
+///    "objects": [{"kind": "plane"|"sphere"|"cylinder", "name" (object<i> when unnamed), "point", "normal", "axis",
+///    "radius", "length", "contact", "friction"}] (world.objects), "arm_radius": [per segment] ([]: "radius")},
+///    "base_pose": {"position", "rotation"} (plant.base_pose: angles are in the base frame, positions in the world),
 ///    "tendons": bool, "pressures": bool, "target": the first phase's target, "series": [timeseries columns],
 ///    "frames": {"count": F, "points": P}, "dt", "snapshot_every"}
 

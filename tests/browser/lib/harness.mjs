@@ -25,11 +25,11 @@ export function tempDir(tag) {
   return fs.mkdtempSync(path.join(os.tmpdir(), `tentacle-browser-${tag}-`));
 }
 
-// `tentacle run SCENARIO --out DIR --set ...`; returns DIR
+// `tentacle run SCENARIO --out DIR --set ...` (SCENARIO relative to the source tree, or absolute); returns DIR
 export function makeRun(scenario, sets, tag, extra = []) {
   if (!fs.existsSync(CLI)) throw new Error(`the tentacle CLI is missing (${CLI}): build it, or set TENTACLE_CLI`);
   const dir = path.join(tempDir(tag), 'run');
-  const args = ['run', ...(scenario ? [path.join(SOURCE_DIR, scenario)] : []), '--out', dir, '--quiet', ...extra];
+  const args = ['run', ...(scenario ? [path.resolve(SOURCE_DIR, scenario)] : []), '--out', dir, '--quiet', ...extra];
   for (const s of sets) args.push('--set', s);
   const r = spawnSync(CLI, args, { encoding: 'utf8' });
   if (r.status !== 0) throw new Error(`tentacle ${args.join(' ')}: exit ${r.status}\n${r.stderr}`);
