@@ -1,14 +1,15 @@
 // A recorded chain run with world objects (docs/contact.md) under a rotated, translated base pose: a 3-D
 // cantilever clamped nearly horizontally, pushed down by a tip load onto a table (a contact plane), next to a
-// drawn-only sphere, the arm's contact radius per segment. The page loads without console errors, both objects
-// are in the scene, the vertebrae are drawn in the frame of the run's positions (angles are in the base frame),
-// the vertebrae have the contact radius, the tip lands on its projected tip_x/y/z, the table's grasp force is in
+// drawn-only sphere, the arm's contact radius per segment; overlaid, a distributed run under a rotated base pose.
+// The page loads without console errors, both objects are in the scene, the vertebrae and the tube's rings are
+// drawn along the runs' points (the chain's angles are world angles, the distributed plant's are in the base frame:
+// meta.angles_frame), the vertebrae have the contact radius, the tip lands on its projected tip_x/y/z, the table's grasp force is in
 // the HUD and its normal forces are drawn as arrows.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { tempDir, makeRun, serve, launch, openViewer, afterFrame } from './lib/harness.mjs';
+import { tempDir, makeRun, PDE_SETS, serve, launch, openViewer, afterFrame } from './lib/harness.mjs';
 import { readRun } from './lib/rundir.mjs';
 import { checkTipAt } from './lib/checks.mjs';
 
@@ -44,14 +45,16 @@ world:
   contact: {arm_radius: [0.03, 0.02]}
 `;
 
-let dir, run, server, browser, page, errors;
+let dir, run, pdeDir, server, browser, page, errors;
 
 before(async () => {
   const file = path.join(tempDir('world-scenario'), 'world.yaml');
   fs.writeFileSync(file, SCENARIO);
   dir = makeRun(file, [], 'world');
   run = readRun(dir);
-  server = await serve([dir]);
+  pdeDir = makeRun(null, [...PDE_SETS, 'plant.gravity=off', 'plant.base_pose.rotation=[0,0.5,0]',
+    'plant.base_pose.position=[0.1,0,0.2]'], 'world-pde');
+  server = await serve([dir, pdeDir]);
   ({ browser, page, errors } = await launch());
   await openViewer(page, server.url);
 });
@@ -67,18 +70,24 @@ test('the objects are in the scene', async () => {
   const w = await page.evaluate(() => window.tentacle.world());
   assert.deepEqual(w.objects.map(o => [o.kind, o.name, o.contact, o.visible]),
     [['plane', 'table', true, true], ['sphere', 'ball', false, true]]);
-  const meta = await page.evaluate(() => window.tentacle.runs[0]);
+  const [meta, pde] = await page.evaluate(() => window.tentacle.runs);
   assert.deepEqual(meta.base_pose.rotation, [0.25, 1.65, 0.1]);
+  assert.equal(meta.angles_frame, 'world');
   assert.deepEqual(meta.world.arm_radius, [0.03, 0.02]);
+  assert.deepEqual(pde.base_pose.rotation, [0, 0.5, 0]);
+  assert.equal(pde.angles_frame, 'base');
   assert.deepEqual(errors, []);
 });
 
 test('the vertebrae are drawn in the frame of the positions and with the contact radius', async () => {
-  for (const t of [0, 1, 3]) {
+  for (const t of [0, 0.5, 1]) {
     await afterFrame(page, t => window.tentacle.setTime(t), t);
     const w = await page.evaluate(() => window.tentacle.world());
-    // the angles are in the base frame: drawn unrotated, the vertebrae would be off by the pose's 1.7 rad
-    assert.ok(w.vertebraMisalign < 0.02, `t = ${t}: a vertebra is ${w.vertebraMisalign} rad off its points`);
+    // turned by the base rotation once too often (or, distributed, not at all) the frames would be 0.5-1.7 rad off
+    assert.ok(w.misalign[0] < 1e-3, `t = ${t}: a vertebra is ${w.misalign[0]} rad off its points`);
+    // the tube's rings: the tangent of the angles against the chord to the next point (a curvature of
+    // kappa rad/m tilts them by kappa ds / 2, ds = 1/96 m)
+    assert.ok(w.misalign[1] < 0.03, `t = ${t}: a ring of the distributed run is ${w.misalign[1]} rad off its points`);
     assert.equal(w.radii[0], 0.03);
     assert.equal(w.radii[20], 0.02);
   }

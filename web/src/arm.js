@@ -3,15 +3,19 @@
 // the angle sensors' weight spans and the films as translucent bands, the tip sphere, the tip path.
 // The frame of a point comes from its angles (include/tentacle/kinematics/backbone.hpp):
 //   t = (cos th sin q, cos q, sin th sin q), e_th = (-sin th, 0, cos th), e_q = (cos th cos q, -sin q, sin th cos q),
-// in the base frame; R (meta.base_pose.rotation) turns them into the world frame of the positions.
+// in the frame of the run's angles; R (baseRotation) turns them into the world frame of the positions.
 import * as THREE from 'three';
 import { sampleShape as sampleAt } from './data.js';
 
 const RADIAL = 12;
 
-// world_R_base of meta.base_pose (a rotation vector, rad) as a row-major 3x3 array (identity without one)
+// The rotation that turns the frames of the run's angles into the world frame of its positions, a row-major 3x3
+// array: world_R_base of meta.base_pose (a rotation vector, rad) when the angles are in the base frame
+// (meta.angles_frame "base": the distributed plant), the identity when they are world angles already ("world": the
+// chain's vertebra angles, plant/chain/chain_data.hpp) or without a pose.
 export function baseRotation(meta) {
-  const r = (meta && meta.base_pose && meta.base_pose.rotation) || [0, 0, 0];
+  const frame = (meta && meta.angles_frame) || (meta && meta.plant === 'chain' ? 'world' : 'base');
+  const r = (frame === 'base' && meta && meta.base_pose && meta.base_pose.rotation) || [0, 0, 0];
   const a = Math.hypot(r[0], r[1], r[2]);
   if (!(a > 0)) return [1, 0, 0, 0, 1, 0, 0, 0, 1];
   const m = new THREE.Matrix4().makeRotationAxis(new THREE.Vector3(r[0] / a, r[1] / a, r[2] / a), a).elements;
@@ -351,7 +355,7 @@ export class ArmView {
   // the largest angle (rad) between a drawn vertebra's axis and the run's own points (p_{j+1} - p_j): 0 when the
   // vertebrae are drawn in the frame of the positions (a test hook: the base pose)
   vertebraMisalign() {
-    if (!this.vertebrae) return null;
+    if (!this.vertebrae) return this.tubeMisalign();
     let worst = 0;
     const m = new THREE.Matrix4(), q = new THREE.Quaternion(), p = new THREE.Vector3(), sc = new THREE.Vector3();
     const a = new THREE.Vector3(), d = new THREE.Vector3();
@@ -360,6 +364,20 @@ export class ArmView {
       a.set(0, 0, 1).applyQuaternion(q);
       d.set(this.pos[3 * j + 3] - this.pos[3 * j], this.pos[3 * j + 4] - this.pos[3 * j + 1], this.pos[3 * j + 5] - this.pos[3 * j + 2]).normalize();
       worst = Math.max(worst, a.angleTo(d));
+    }
+    return worst;
+  }
+
+  // the tube's: the largest angle (rad) between a ring's axis (e_theta x e_q as drawn) and p_{i+1} - p_i
+  tubeMisalign() {
+    if (!this.tube || this.tube.i1 - this.tube.i0 < 1) return null;
+    let worst = 0;
+    const n = this.tube.nrm, e1 = new THREE.Vector3(), e2 = new THREE.Vector3(), d = new THREE.Vector3();
+    for (let i = 0; i + 1 < this.P; ++i) {
+      const v = i * RADIAL * 3, w = v + (RADIAL / 4) * 3; // phi = 0: e_theta; phi = pi/2: e_q
+      e1.set(n[v], n[v + 1], n[v + 2]); e2.set(n[w], n[w + 1], n[w + 2]);
+      d.set(this.pos[3 * i + 3] - this.pos[3 * i], this.pos[3 * i + 4] - this.pos[3 * i + 1], this.pos[3 * i + 5] - this.pos[3 * i + 2]).normalize();
+      worst = Math.max(worst, Math.acos(Math.min(1, Math.abs(e1.cross(e2).normalize().dot(d)))));
     }
     return worst;
   }

@@ -105,7 +105,7 @@ class App {
     if (!cyl || !(cyl.radius > 0) || run.F === 0) return;
     const r = cyl.radius, P = run.P;
     // the axis of the target coil (python/tentacle/plot/arm.py): leaves the base along t(0), bends to the normal
-    const th = run.angles[0], q = run.angles[1], R = baseRotation(run.meta); // angles: base frame
+    const th = run.angles[0], q = run.angles[1], R = baseRotation(run.meta); // the angles' frame to the world
     const t0 = rotate(R, new THREE.Vector3(Math.cos(th) * Math.sin(q), Math.cos(q), Math.sin(th) * Math.sin(q)));
     const dth = rotate(R, new THREE.Vector3(-Math.sin(th) * Math.sin(q), 0, Math.cos(th) * Math.sin(q)));
     const dq = rotate(R, new THREE.Vector3(Math.cos(th) * Math.cos(q), -Math.sin(q), Math.sin(th) * Math.cos(q)));
@@ -159,6 +159,7 @@ class App {
       arrows: this.contacts ? this.contacts.visibleArrows : 0,
       contact: this.contacts ? this.contacts.values(this.time) : [],
       vertebraMisalign: v ? v.vertebraMisalign() : null,
+      misalign: this.views.map(x => x.vertebraMisalign()),
       radii: v ? Array.from(v.radii) : [],
     };
   }

@@ -10,7 +10,8 @@
 ///    "films": [{"segment": k (1-based), "s0", "s1"}] (chain), "world": {"cylinder": {"radius"}|null,
 ///    "objects": [{"kind": "plane"|"sphere"|"cylinder", "name" (object<i> when unnamed), "point", "normal", "axis",
 ///    "radius", "length", "contact", "friction"}] (world.objects), "arm_radius": [per segment] ([]: "radius")},
-///    "base_pose": {"position", "rotation"} (plant.base_pose: angles are in the base frame, positions in the world),
+///    "base_pose": {"position", "rotation"} (plant.base_pose; positions are in the world frame), "angles_frame":
+///    "base" (distributed: turn the angles' frames by base_pose.rotation) | "world" (chain: chain_data.hpp),
 ///    "tendons": bool, "pressures": bool, "target": the first phase's target, "series": [timeseries columns],
 ///    "frames": {"count": F, "points": P}, "dt", "snapshot_every"}
 
