@@ -85,11 +85,11 @@ test('the vertebrae are drawn in the frame of the positions and with the contact
     const w = await page.evaluate(() => window.tentacle.world());
     // turned by the base rotation once too often (or, distributed, not at all) the frames would be 0.5-1.7 rad off
     assert.ok(w.misalign[0] < 1e-3, `t = ${t}: a vertebra is ${w.misalign[0]} rad off its points`);
-    // the tube's rings: the tangent of the angles against the chord to the next point (a curvature of
-    // kappa rad/m tilts them by kappa ds / 2, ds = 1/96 m)
-    assert.ok(w.misalign[1] < 0.03, `t = ${t}: a ring of the distributed run is ${w.misalign[1]} rad off its points`);
-    assert.equal(w.radii[0], 0.03);
-    assert.equal(w.radii[20], 0.02);
+    // the tube's rings: the mean tangent of two neighbouring rings against the chord between their points (the
+    // positions are the angles' tangent integrated: second order in ds = 1/96 m)
+    assert.ok(w.misalign[1] < 1e-3, `t = ${t}: a ring of the distributed run is ${w.misalign[1]} rad off its points`);
+    assert.ok(Math.abs(w.radii[0] - 0.03) < 1e-7 && Math.abs(w.radii[20] - 0.02) < 1e-7, `radii ${w.radii}`); // float32
+    if (process.env.TENTACLE_TEST_VERBOSE) console.log(`t = ${t}: misalign ${w.misalign}`);
   }
 });
 

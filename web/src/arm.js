@@ -368,16 +368,22 @@ export class ArmView {
     return worst;
   }
 
-  // the tube's: the largest angle (rad) between a ring's axis (e_theta x e_q as drawn) and p_{i+1} - p_i
+  // the tube's: the largest angle (rad) between the mean of two neighbouring rings' axes (e_theta x e_q as drawn)
+  // and the chord p_{i+1} - p_i (second order in the spacing)
   tubeMisalign() {
     if (!this.tube || this.tube.i1 - this.tube.i0 < 1) return null;
     let worst = 0;
     const n = this.tube.nrm, e1 = new THREE.Vector3(), e2 = new THREE.Vector3(), d = new THREE.Vector3();
-    for (let i = 0; i + 1 < this.P; ++i) {
-      const v = i * RADIAL * 3, w = v + (RADIAL / 4) * 3; // phi = 0: e_theta; phi = pi/2: e_q
+    const axis = (i, out) => { // phi = 0: e_theta; phi = pi/2: e_q
+      const v = i * RADIAL * 3, w = v + (RADIAL / 4) * 3;
       e1.set(n[v], n[v + 1], n[v + 2]); e2.set(n[w], n[w + 1], n[w + 2]);
+      return out.crossVectors(e1, e2).normalize();
+    };
+    const a = new THREE.Vector3(), b = new THREE.Vector3();
+    for (let i = 0; i + 1 < this.P; ++i) {
+      axis(i, a).add(axis(i + 1, b)).normalize();
       d.set(this.pos[3 * i + 3] - this.pos[3 * i], this.pos[3 * i + 4] - this.pos[3 * i + 1], this.pos[3 * i + 5] - this.pos[3 * i + 2]).normalize();
-      worst = Math.max(worst, Math.acos(Math.min(1, Math.abs(e1.cross(e2).normalize().dot(d)))));
+      worst = Math.max(worst, Math.acos(Math.min(1, Math.abs(a.dot(d)))));
     }
     return worst;
   }
