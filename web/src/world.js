@@ -1,6 +1,6 @@
 // The run's world objects (meta.world.objects, the scenario's world.objects; docs/contact.md): planes as finite
 // translucent patches with their normal, spheres, cylinders (finite: capsules, the contact model's rounded ends;
-// infinite: long enough to span the view); objects with contact = false fainter. And the contact forces: per
+// infinite: 1.5 times the run's extent, centred on the run); objects with contact = false fainter. And the contact forces: per
 // contact object its grasp force (timeseries contact_<o>_force) and per vertebra v an arrow of its normal force
 // (contact_<o>_fn<v>) at the witness point the contact model uses (docs/contact.md: plane, the segment's lower end;
 // sphere, the segment's point nearest the centre; cylinder, the closest points of segment and axis), on the
@@ -56,7 +56,7 @@ export class WorldView {
         let geo, mid = p;
         if (o.length > 0) geo = new THREE.CapsuleGeometry(o.radius, o.length, 12, 40); // rounded ends, as in contact
         else { // infinite: over the run's extent along the axis, centred at the run's centre's projection
-          const len = 2 * span;
+          const len = 1.5 * span;
           mid = p.clone().addScaledVector(axis, centre.clone().sub(p).dot(axis));
           geo = new THREE.CylinderGeometry(o.radius, o.radius, len, 48, 1, true);
         }
@@ -85,7 +85,7 @@ export class ContactView {
     this.items = [];
     const objs = ((run.meta.world && run.meta.world.objects) || []).filter(o => o.contact !== false);
     const nv = Math.max(run.P - 1, 0);
-    let fmax = 0;
+    const positive = [];
     for (const o of objs) {
       const force = `contact_${o.name}_force`;
       if (!run.column.has(force)) continue;
@@ -94,7 +94,7 @@ export class ContactView {
       for (const name of fn) {
         if (!name) continue;
         const c = run.column.get(name);
-        for (let r = 0; r < run.R; ++r) { const x = run.series[r * run.C + c]; if (x > fmax) fmax = x; }
+        for (let r = 0; r < run.R; ++r) { const x = run.series[r * run.C + c]; if (x > 0) positive.push(x); }
       }
       const arrows = fn.map(() => {
         const a = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.1, 0xffd040);
@@ -104,8 +104,12 @@ export class ContactView {
       });
       this.items.push({ o, force, length: `contact_${o.name}_length`, fn, arrows });
     }
-    // the largest normal force of the run is an arrow of a quarter of the arm's length
-    this.scale = fmax > 0 ? (0.25 * (run.meta.length || 1)) / fmax : 0;
+    // the run's typical large normal force (the 90th percentile of the positive samples: impacts can be much
+    // larger) is an arrow of a quarter of the arm's length; arrows are capped at half the arm's length
+    positive.sort((x, y) => x - y);
+    const f90 = positive.length ? positive[Math.floor(0.9 * (positive.length - 1))] : 0;
+    this.arm = run.meta.length || 1;
+    this.scale = f90 > 0 ? (0.25 * this.arm) / f90 : 0;
     this.visibleArrows = 0;
   }
 
@@ -145,7 +149,7 @@ export class ContactView {
           s.copy(q).addScaledVector(n, r);
         }
         if (!(n.lengthSq() > 0.5)) { arrow.visible = false; return; }
-        const len = f * this.scale;
+        const len = Math.min(f * this.scale, 0.5 * this.arm);
         arrow.position.copy(s);
         arrow.setDirection(n);
         arrow.setLength(Math.max(len, 1e-4), Math.min(0.3 * len, 0.03), Math.min(0.15 * len, 0.015));
