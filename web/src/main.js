@@ -93,6 +93,7 @@ class App {
     this.scene.setBounds(box, length);
     this.buildCylinder();
     this.buildWorld(box, length);
+    this.placeBaseFrame();
     this.scene.resize();
     const first = this.runs[0];
     const dim = first ? first.meta.dimension : this.liveMeta && this.liveMeta.dimension;
@@ -150,6 +151,17 @@ class App {
       this.scene.scene.add(this.contacts.group);
     }
     if (this.applyFlags) this.applyFlags();
+  }
+
+  // the base frame's axes at the clamp, turned by plant.base_pose (meta.base_pose)
+  placeBaseFrame() {
+    const run = this.runs[0];
+    const bp = (run ? run.meta : this.liveMeta || {}).base_pose;
+    const p = (bp && bp.position) || [0, 0, 0], r = (bp && bp.rotation) || [0, 0, 0];
+    const a = Math.hypot(r[0], r[1], r[2]);
+    this.scene.axes.position.set(p[0], p[1], p[2]);
+    if (a > 0) this.scene.axes.quaternion.setFromAxisAngle(new THREE.Vector3(r[0] / a, r[1] / a, r[2] / a), a);
+    else this.scene.axes.quaternion.identity();
   }
 
   worldInfo() {
