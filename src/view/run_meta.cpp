@@ -89,9 +89,9 @@ std::string run_meta_json(const ScenarioSpec& spec, const RunFacts& facts) {
                 {"objects", objects},
                 {"arm_radius", spec.world.contact.arm_radius}};
   m["base_pose"] = {{"position", p.base_pose.position}, {"rotation", p.base_pose.rotation}};
-  // the frame of the angles in the frames: the distributed plant's are in the base frame (docs/outputs.md), the
-  // chain's vertebra angles in world coordinates (plant/chain/chain_data.hpp)
-  m["angles_frame"] = chain ? "world" : "base";
+  // the frame of the angles in the frames: the base frame on both plants (docs/loads.md#frames,
+  // plant/chain/chain_data.hpp); a client turns what it orients by them by base_pose.rotation
+  m["angles_frame"] = "base";
   m["tendons"] = chain && p.chain.actuator != ChainActuator::kTipCouple;
   m["pressures"] = chain;
   m["target"] = spec.phases.empty() ? json(nullptr) : target_json(spec.phases.front().controller);

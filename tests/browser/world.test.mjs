@@ -2,8 +2,8 @@
 // cantilever clamped nearly horizontally, pushed down by a tip load onto a table (a contact plane), next to a
 // drawn-only sphere, the arm's contact radius per segment; overlaid, a distributed run under a rotated base pose.
 // The page loads without console errors, both objects are in the scene, the vertebrae and the tube's rings are
-// drawn along the runs' points (the chain's angles are world angles, the distributed plant's are in the base frame:
-// meta.angles_frame), the vertebrae have the contact radius, the tip lands on its projected tip_x/y/z, the table's grasp force is in
+// drawn along the runs' points (both plants' angles are in the base frame, meta.angles_frame, which the page turns by
+// the base rotation: a chain writing world angles would be drawn off its joints), the vertebrae have the contact radius, the tip lands on its projected tip_x/y/z, the table's grasp force is in
 // the HUD and its normal forces are drawn as arrows.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -72,7 +72,7 @@ test('the objects are in the scene', async () => {
     [['plane', 'table', true, true], ['sphere', 'ball', false, true]]);
   const [meta, pde] = await page.evaluate(() => window.tentacle.runs);
   assert.deepEqual(meta.base_pose.rotation, [0.25, 1.65, 0.1]);
-  assert.equal(meta.angles_frame, 'world');
+  assert.equal(meta.angles_frame, 'base');
   assert.deepEqual(meta.world.arm_radius, [0.03, 0.02]);
   assert.deepEqual(pde.base_pose.rotation, [0, 0.5, 0]);
   assert.equal(pde.angles_frame, 'base');

@@ -11,10 +11,10 @@ const RADIAL = 12;
 
 // The rotation that turns the frames of the run's angles into the world frame of its positions, a row-major 3x3
 // array: world_R_base of meta.base_pose (a rotation vector, rad) when the angles are in the base frame
-// (meta.angles_frame "base": the distributed plant), the identity when they are world angles already ("world": the
-// chain's vertebra angles, plant/chain/chain_data.hpp) or without a pose.
+// (meta.angles_frame "base": both plants, docs/loads.md#frames), the identity when they are world angles already
+// ("world") or without a pose.
 export function baseRotation(meta) {
-  const frame = (meta && meta.angles_frame) || (meta && meta.plant === 'chain' ? 'world' : 'base');
+  const frame = (meta && meta.angles_frame) || 'base';
   const r = (frame === 'base' && meta && meta.base_pose && meta.base_pose.rotation) || [0, 0, 0];
   const a = Math.hypot(r[0], r[1], r[2]);
   if (!(a > 0)) return [1, 0, 0, 0, 1, 0, 0, 0, 1];
