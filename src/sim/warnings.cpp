@@ -1,5 +1,6 @@
 #include "tentacle/sim/warnings.hpp"
 
+#include <cstdio>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -121,8 +122,18 @@ void check_warnings(const Model& m, Data& d) noexcept {
   }
 }
 
+namespace {
+// a number for a person (six significant digits): t = 0.2719 s, not the step count's rounding 0.27190000000000003;
+// the exact values are summary.json's first_time and worst
+std::string readable(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+}  // namespace
+
 std::string warning_message(WarningKind k, const WarningStat& s) {
-  const std::string n = std::to_string(s.count), t0 = format_number(s.first_time), v = format_number(s.worst);
+  const std::string n = std::to_string(s.count), t0 = readable(s.first_time), v = readable(s.worst);
   const std::string when = " in " + n + " step" + (s.count == 1 ? "" : "s") + ", first at t = " + t0 + " s";
   switch (k) {
     case WarningKind::kSampledLoopUnstable:

@@ -77,7 +77,7 @@ TEST(Warnings, TorqueSaturationAtTheLimit) {
   EXPECT_EQ(w.worst, 0.5);
   EXPECT_EQ(warning_message(WarningKind::kTorqueSaturation, w),
             "torque saturation: the command sat at controller.torque_limit in " + std::to_string(w.count) +
-                " steps, first at t = " + format_number(w.first_time) + " s (|tau| = 0.5 N m)");
+                " steps, first at t = 0 s (|tau| = 0.5 N m)");  // the t = 0 record, six digits
   expect_only(s, WarningKind::kTorqueSaturation);
 }
 
