@@ -192,27 +192,28 @@ void LiveStream::drain(const Data& d) {
   }
 }
 
+namespace {
+// the event telling the page what became of command c at the data's step
+LiveEvent command_event(LiveEvent::Kind kind, const Data& d, const Command& c) {
+  LiveEvent e;
+  e.kind = kind;
+  e.command = c.kind;
+  e.value = c.value;
+  e.vec = c.vec;
+  e.step = static_cast<long long>(d.step);
+  e.t = d.t;
+  return e;
+}
+}  // namespace
+
 void LiveStream::log_and_ack(const Data& d, const Command& c) {
   if (log_.size() < log_.capacity()) log_.push_back({static_cast<long long>(d.step), d.t, c.kind, c.value, c.vec});
   else ++dropped_log_;
-  LiveEvent e;
-  e.kind = LiveEvent::Kind::kAck;
-  e.command = c.kind;
-  e.value = c.value;
-  e.vec = c.vec;
-  e.step = static_cast<long long>(d.step);
-  e.t = d.t;
-  events_.push(e);
+  events_.push(command_event(LiveEvent::Kind::kAck, d, c));
 }
 
 void LiveStream::refuse(const Data& d, const Command& c, const std::string& why) {
-  LiveEvent e;
-  e.kind = LiveEvent::Kind::kRefused;
-  e.command = c.kind;
-  e.value = c.value;
-  e.vec = c.vec;
-  e.step = static_cast<long long>(d.step);
-  e.t = d.t;
+  LiveEvent e = command_event(LiveEvent::Kind::kRefused, d, c);
   const std::size_t n = std::min(why.size(), e.message.size() - 1);
   std::memcpy(e.message.data(), why.data(), n);
   e.message[n] = '\0';
