@@ -22,6 +22,7 @@ add_executable(scenario_fuzzer
   ${PROJECT_SOURCE_DIR}/src/plant/chain/validate.cpp
   ${PROJECT_SOURCE_DIR}/src/plant/chain/compile.cpp
   ${PROJECT_SOURCE_DIR}/src/plant/loads.cpp
+  ${PROJECT_SOURCE_DIR}/src/plant/contact_objects.cpp
   ${PROJECT_SOURCE_DIR}/src/sensing/sensing_domain.cpp)
 target_include_directories(scenario_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(scenario_fuzzer PRIVATE Eigen3::Eigen yaml-cpp)
