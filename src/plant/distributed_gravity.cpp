@@ -177,12 +177,12 @@ void add_loads(const DistributedModel& m, const PlantLayout& lay, const Eigen::V
   auto at = [&](int i, double& ft, double& fq) {
     const double ct = std::cos(wt(i)), st = std::sin(wt(i));
     const double sq = planar ? 1.0 : std::sin(wq(i)), cq = planar ? 0.0 : std::cos(wq(i));
-    // without a tip force, R_i as it is (the scenario's loads bit for bit)
-    const double r0 = !has_R ? tip(0) : has_tip ? R(0, i) + tip(0) : R(0, i);
-    const double r1 = !has_R ? tip(1) : has_tip ? R(1, i) + tip(1) : R(1, i);
-    const double r2 = !has_R ? tip(2) : has_tip ? R(2, i) + tip(2) : R(2, i);
-    ft = sq * (r2 * ct - r0 * st);                          // R . (-sin th sin q, 0, cos th sin q)
-    fq = planar ? 0.0 : cq * (r0 * ct + r2 * st) - r1 * sq;  // R . (cos th cos q, -sin q, sin th cos q)
+    // the tip force is added only when there is one: without it, R_i as it is (the scenario's loads bit for bit,
+    // signed zeros included)
+    Eigen::Vector3d r = has_R ? Eigen::Vector3d(R.col(i)) : tip;
+    if (has_R && has_tip) r += tip;
+    ft = sq * (r(2) * ct - r(0) * st);                            // R . (-sin th sin q, 0, cos th sin q)
+    fq = planar ? 0.0 : cq * (r(0) * ct + r(2) * st) - r(1) * sq;  // R . (cos th cos q, -sin q, sin th cos q)
   };
   for (int i = 0; i < n; ++i) {
     double ft, fq;
